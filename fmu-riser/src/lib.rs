@@ -1,0 +1,1 @@
+//! riser_platform model (physics modules are added by issue 3).
