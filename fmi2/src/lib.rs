@@ -1,0 +1,17 @@
+//! FMI 2.0 in one place for the riser-cosim project.
+//!
+//! - [`abi`]: the C types and function-pointer typedefs of the standard's headers;
+//! - [`description`]: the modelDescription.xml data model, writer, reader and checks;
+//! - [`export`]: the Co-Simulation export layer (model trait, state machine, panic barrier, FMU
+//!   state) and the [`export_fmu!`] macro;
+//! - [`package`]: the .fmu archive layout;
+//! - [`xml`]: a small element tree used by the description and by SSP readers.
+
+pub mod abi;
+pub mod description;
+pub mod export;
+pub mod package;
+pub mod xml;
+
+pub use description::ModelDescription;
+pub use export::{Model, ModelError, ModelResult};
