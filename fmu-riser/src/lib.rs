@@ -1,1 +1,5 @@
 //! riser_platform model (physics modules are added by issue 3).
+pub mod platform;
+pub mod riser;
+pub mod system;
+pub mod winch;
