@@ -1,0 +1,768 @@
+//! Coupling schemes over an abstract [`Slave`], so that they run and are tested in-process
+//! without FMUs.
+//!
+//! Every scheme uses a fixed communication step h; communication points are t_n = start + n·h
+//! (never accumulated). The last step is shortened to end exactly at `stop`.
+//!
+//! Input approximation ("extrapolation order p"): for each connection the master keeps the
+//! source output at the last communication points. When a target steps over [t_n, t_n+1] the
+//! master fits the polynomial of degree p through the newest p+1 known points (for Gauss–Seidel
+//! the source may already be at t_n+1, then this is interpolation; for the iterated scheme the
+//! newest point is the current guess at t_n+1). If the target declares `canInterpolateInputs`
+//! and `maxOutputDerivativeOrder > 0`, the master sets the value at t_n and the derivatives
+//! (fmi2SetRealInputDerivatives) up to min(p, that order); otherwise it sets the constant equal
+//! to the polynomial's mean over the step, which is what a zero-order hold can do best. With
+//! p = 0 the newest known value is held (the paper's Gauss–Seidel scheme: the tensioner steps
+//! with F_n+1).
+
+mod accel;
+
+pub use accel::{Aitken, IqnIls};
+
+use serde::Serialize;
+use std::time::{Duration, Instant};
+
+/// The type of an exchanged variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+/// A variable value of any FMI 2.0 scalar type.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+impl Value {
+    /// The type of this value.
+    pub fn var_type(&self) -> VarType {
+        match self {
+            Value::Real(_) => VarType::Real,
+            Value::Integer(_) => VarType::Integer,
+            Value::Boolean(_) => VarType::Boolean,
+            Value::String(_) => VarType::String,
+        }
+    }
+
+    /// The value as a real number (Integer and Boolean converted, String NaN).
+    pub fn as_f64(&self) -> f64 {
+        match self {
+            Value::Real(x) => *x,
+            Value::Integer(i) => *i as f64,
+            Value::Boolean(b) => *b as i32 as f64,
+            Value::String(_) => f64::NAN,
+        }
+    }
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Real(x) => write!(f, "{x}"),
+            Value::Integer(i) => write!(f, "{i}"),
+            Value::Boolean(b) => write!(f, "{b}"),
+            Value::String(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+/// A failed call into a slave: which instance, which function, and the slave's own message
+/// (for an FMU, its last log message).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{instance}: {function} failed: {message}")]
+pub struct SlaveError {
+    pub instance: String,
+    pub function: String,
+    pub message: String,
+}
+
+/// What a slave can do, as far as the schemes care.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Capabilities {
+    /// fmi2Get/SetFMUstate work (needed by the iterated scheme).
+    pub can_get_and_set_state: bool,
+    /// The slave uses input derivatives set with fmi2SetRealInputDerivatives.
+    pub can_interpolate_inputs: bool,
+    /// Highest derivative order the slave handles (0: none).
+    pub max_output_derivative_order: u32,
+}
+
+/// One co-simulation slave (an FMU instance or an in-process model).
+///
+/// Methods mirror the FMI 2.0 Co-Simulation calls; each returns a [`SlaveError`] on a status
+/// other than fmi2OK (a warning is logged, not an error).
+pub trait Slave {
+    /// The instance name (used in messages and in result headers).
+    fn name(&self) -> &str;
+    fn capabilities(&self) -> Capabilities;
+    /// fmi2SetupExperiment (no tolerance; stop time given as a hint).
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), SlaveError>;
+    fn enter_initialization_mode(&mut self) -> Result<(), SlaveError>;
+    fn exit_initialization_mode(&mut self) -> Result<(), SlaveError>;
+    fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result<(), SlaveError>;
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), SlaveError>;
+    fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Result<(), SlaveError>;
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), SlaveError>;
+    fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> Result<(), SlaveError>;
+    fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<(), SlaveError>;
+    fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>, SlaveError>;
+    fn set_string(&mut self, vr: &[u32], values: &[String]) -> Result<(), SlaveError>;
+    /// fmi2SetRealInputDerivatives: `order[i]`-th derivative of input `vr[i]`.
+    fn set_real_input_derivatives(
+        &mut self,
+        vr: &[u32],
+        order: &[i32],
+        values: &[f64],
+    ) -> Result<(), SlaveError>;
+    /// fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = fmi2True unless the scheme may
+    /// roll back).
+    fn do_step(&mut self, t: f64, h: f64, no_rollback: bool) -> Result<(), SlaveError>;
+    /// Save the current state into the slave's single snapshot slot (fmi2GetFMUstate).
+    fn save_state(&mut self) -> Result<(), SlaveError>;
+    /// Restore the snapshot saved last (fmi2SetFMUstate).
+    fn restore_state(&mut self) -> Result<(), SlaveError>;
+    /// fmi2Terminate.
+    fn terminate(&mut self) -> Result<(), SlaveError>;
+
+    /// Read one value of the given type.
+    fn get_value(&mut self, vr: u32, ty: VarType) -> Result<Value, SlaveError> {
+        Ok(match ty {
+            VarType::Real => {
+                let mut v = [0.0];
+                self.get_real(&[vr], &mut v)?;
+                Value::Real(v[0])
+            }
+            VarType::Integer => {
+                let mut v = [0];
+                self.get_integer(&[vr], &mut v)?;
+                Value::Integer(v[0])
+            }
+            VarType::Boolean => {
+                let mut v = [false];
+                self.get_boolean(&[vr], &mut v)?;
+                Value::Boolean(v[0])
+            }
+            VarType::String => Value::String(self.get_string(&[vr])?.pop().unwrap_or_default()),
+        })
+    }
+
+    /// Write one value (its own type).
+    fn set_value(&mut self, vr: u32, value: &Value) -> Result<(), SlaveError> {
+        match value {
+            Value::Real(x) => self.set_real(&[vr], &[*x]),
+            Value::Integer(i) => self.set_integer(&[vr], &[*i]),
+            Value::Boolean(b) => self.set_boolean(&[vr], &[*b]),
+            Value::String(s) => self.set_string(&[vr], std::slice::from_ref(s)),
+        }
+    }
+}
+
+/// A reference to a variable of one slave.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub struct VarRef {
+    pub slave: usize,
+    pub vr: u32,
+}
+
+/// A connection from an output (or calculated parameter) to an input (or parameter).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Link {
+    pub from: VarRef,
+    pub to: VarRef,
+    pub ty: VarType,
+}
+
+/// Convergence acceleration for the iterated scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub enum Acceleration {
+    /// Plain fixed-point (Picard) iteration.
+    None,
+    /// Aitken's dynamic relaxation (Irons–Tuck form).
+    Aitken,
+    /// Interface quasi-Newton with inverse Jacobian from a least-squares model (IQN-ILS,
+    /// Degroote et al. 2009).
+    IqnIls,
+}
+
+/// A coupling scheme.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub enum Scheme {
+    /// All slaves step in parallel with inputs from the previous communication point.
+    Jacobi,
+    /// Slaves step one after another in `order` (indices); later slaves see the earlier
+    /// slaves' new outputs.
+    GaussSeidel { order: Vec<usize> },
+    /// Every step is repeated with FMU-state rollback until the exchanged values converge.
+    Iterated { rel_tol: f64, max_iter: u32, acceleration: Acceleration },
+}
+
+impl Scheme {
+    /// Short name for reports.
+    pub fn label(&self) -> String {
+        match self {
+            Scheme::Jacobi => "jacobi".into(),
+            Scheme::GaussSeidel { .. } => "gauss-seidel".into(),
+            Scheme::Iterated { acceleration, .. } => match acceleration {
+                Acceleration::None => "iterated".into(),
+                Acceleration::Aitken => "iterated-aitken".into(),
+                Acceleration::IqnIls => "iterated-iqn-ils".into(),
+            },
+        }
+    }
+}
+
+/// Settings of one run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunConfig {
+    pub scheme: Scheme,
+    /// Polynomial order of the input approximation (0, 1 or 2).
+    pub extrapolation: u32,
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+}
+
+/// Where and why a run stopped early.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("at t = {time} s: {source}")]
+    Slave { time: f64, source: SlaveError },
+    #[error("at t = {time} s: writing results failed: {message}")]
+    Observer { time: f64, message: String },
+    #[error("invalid run settings: {0}")]
+    Config(String),
+}
+
+impl RunError {
+    /// Simulated time at which the run failed, if it is known.
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            RunError::Slave { time, .. } | RunError::Observer { time, .. } => Some(*time),
+            RunError::Config(_) => None,
+        }
+    }
+}
+
+/// Per-slave call statistics.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct SlaveStats {
+    pub name: String,
+    pub do_step_calls: u64,
+    pub do_step_seconds: f64,
+    /// Time spent in all other calls (get/set, state save/restore).
+    pub other_call_seconds: f64,
+    pub rollbacks: u64,
+}
+
+/// Statistics of a run.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct RunStats {
+    pub steps: u64,
+    pub slaves: Vec<SlaveStats>,
+    /// Iterated scheme: total, maximum and mean iterations per step, and steps that hit the
+    /// iteration limit without converging.
+    pub iterations_total: u64,
+    pub iterations_max: u32,
+    pub iterations_mean: f64,
+    pub steps_not_converged: u64,
+    pub wall_seconds: f64,
+    /// Time spent in observers (result recording).
+    pub observer_seconds: f64,
+    /// Wall time minus time inside slave calls and observers: the master's own overhead.
+    pub master_overhead_seconds: f64,
+}
+
+/// Step-level information handed to the observer.
+#[derive(Clone, Copy, Debug)]
+pub struct StepInfo {
+    pub time: f64,
+    pub step_index: u64,
+    /// Iterations of the iterated scheme in the step that ended here (1 for explicit schemes,
+    /// 0 at the initial point).
+    pub iterations: u32,
+}
+
+/// Timing wrapper around the slaves.
+struct Timed<'s> {
+    slaves: &'s mut [Box<dyn Slave>],
+    stats: Vec<SlaveStats>,
+}
+
+impl<'s> Timed<'s> {
+    fn new(slaves: &'s mut [Box<dyn Slave>]) -> Self {
+        let stats = slaves.iter().map(|s| SlaveStats { name: s.name().to_string(), ..Default::default() }).collect();
+        Timed { slaves, stats }
+    }
+
+    fn call<T>(
+        &mut self,
+        i: usize,
+        f: impl FnOnce(&mut dyn Slave) -> Result<T, SlaveError>,
+    ) -> Result<T, SlaveError> {
+        let t0 = Instant::now();
+        let r = f(self.slaves[i].as_mut());
+        self.stats[i].other_call_seconds += t0.elapsed().as_secs_f64();
+        r
+    }
+
+    fn do_step(&mut self, i: usize, t: f64, h: f64, no_rollback: bool) -> Result<(), SlaveError> {
+        let t0 = Instant::now();
+        let r = self.slaves[i].do_step(t, h, no_rollback);
+        self.stats[i].do_step_seconds += t0.elapsed().as_secs_f64();
+        self.stats[i].do_step_calls += 1;
+        r
+    }
+
+    fn total_call_seconds(&self) -> f64 {
+        self.stats.iter().map(|s| s.do_step_seconds + s.other_call_seconds).sum()
+    }
+}
+
+/// Polynomial (degree ≤ 2) in s = t − t_n through the given points, as coefficients
+/// c0 + c1·s + c2·s² (Newton divided differences, expanded).
+pub fn fit_polynomial(points: &[(f64, f64)], t_n: f64) -> [f64; 3] {
+    match points.len() {
+        0 => [0.0; 3],
+        1 => [points[0].1, 0.0, 0.0],
+        2 => {
+            let (s0, y0) = (points[0].0 - t_n, points[0].1);
+            let (s1, y1) = (points[1].0 - t_n, points[1].1);
+            let d1 = (y1 - y0) / (s1 - s0);
+            [y0 - d1 * s0, d1, 0.0]
+        }
+        _ => {
+            let p = &points[points.len() - 3..];
+            let (s0, y0) = (p[0].0 - t_n, p[0].1);
+            let (s1, y1) = (p[1].0 - t_n, p[1].1);
+            let (s2, y2) = (p[2].0 - t_n, p[2].1);
+            let d01 = (y1 - y0) / (s1 - s0);
+            let d12 = (y2 - y1) / (s2 - s1);
+            let d012 = (d12 - d01) / (s2 - s0);
+            // y = y0 + d01 (s − s0) + d012 (s − s0)(s − s1)
+            let c2 = d012;
+            let c1 = d01 - d012 * (s0 + s1);
+            let c0 = y0 - d01 * s0 + d012 * s0 * s1;
+            [c0, c1, c2]
+        }
+    }
+}
+
+/// History of one exchanged real output at the last three communication points.
+#[derive(Clone, Debug, Default)]
+struct History {
+    points: Vec<(f64, f64)>,
+    /// Largest magnitude seen: the scale for relative convergence tests.
+    nominal: f64,
+}
+
+impl History {
+    fn push(&mut self, t: f64, y: f64) {
+        if self.points.len() == 3 {
+            self.points.remove(0);
+        }
+        self.points.push((t, y));
+        if y.is_finite() {
+            self.nominal = self.nominal.max(y.abs());
+        }
+    }
+
+    /// Polynomial of degree ≤ `order` through the newest known points, optionally with an extra
+    /// newest point (t_n+1 value known or guessed).
+    fn polynomial(&self, order: u32, t_n: f64, extra: Option<(f64, f64)>) -> [f64; 3] {
+        let mut pts: Vec<(f64, f64)> = self.points.clone();
+        if let Some(e) = extra {
+            pts.push(e);
+        }
+        let k = (order as usize + 1).min(pts.len());
+        fit_polynomial(&pts[pts.len() - k..], t_n)
+    }
+}
+
+/// The coupled system: slaves, connections, and the exchange state of a run.
+pub struct Coupling {
+    pub slaves: Vec<Box<dyn Slave>>,
+    pub links: Vec<Link>,
+    /// Connections from calculated parameters to parameters, resolved in initialization.
+    pub parameter_links: Vec<Link>,
+}
+
+/// Indices of the unique real sources among the links, and for each link its source index.
+fn real_sources(links: &[Link]) -> (Vec<VarRef>, Vec<Option<usize>>) {
+    let mut sources: Vec<VarRef> = Vec::new();
+    let mut map = Vec::with_capacity(links.len());
+    for l in links {
+        if l.ty == VarType::Real {
+            let idx = match sources.iter().position(|s| *s == l.from) {
+                Some(i) => i,
+                None => {
+                    sources.push(l.from);
+                    sources.len() - 1
+                }
+            };
+            map.push(Some(idx));
+        } else {
+            map.push(None);
+        }
+    }
+    (sources, map)
+}
+
+/// Order in which Gauss–Seidel steps the slaves when none is given: a topological order of the
+/// connection graph; within a cycle the slave listed first in the system goes first (the
+/// scenario files list the riser first, as in the paper).
+pub fn dependency_order(n_slaves: usize, links: &[Link]) -> Vec<usize> {
+    let mut remaining: Vec<usize> = (0..n_slaves).collect();
+    let mut order = Vec::with_capacity(n_slaves);
+    while !remaining.is_empty() {
+        // a slave none of whose inputs comes from a remaining other slave
+        let free = remaining.iter().copied().find(|&s| {
+            !links.iter().any(|l| l.to.slave == s && l.from.slave != s && remaining.contains(&l.from.slave))
+        });
+        let pick = free.unwrap_or(remaining[0]);
+        order.push(pick);
+        remaining.retain(|&s| s != pick);
+    }
+    order
+}
+
+impl Coupling {
+    /// Initialization as the standard prescribes: setup experiment, set the given start and
+    /// parameter values, enter initialization mode on all, propagate parameter links and
+    /// connections until the values no longer change (at most 50 sweeps), exit initialization.
+    pub fn initialize(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        values: &[(VarRef, Value)],
+    ) -> Result<(), RunError> {
+        let err = |source| RunError::Slave { time: start, source };
+        for s in self.slaves.iter_mut() {
+            s.setup_experiment(start, stop).map_err(err)?;
+        }
+        for (r, v) in values {
+            self.slaves[r.slave].set_value(r.vr, v).map_err(err)?;
+        }
+        for s in self.slaves.iter_mut() {
+            s.enter_initialization_mode().map_err(err)?;
+        }
+        let all: Vec<Link> = self.parameter_links.iter().chain(self.links.iter()).copied().collect();
+        let mut last: Vec<Option<Value>> = vec![None; all.len()];
+        for _sweep in 0..50 {
+            let mut changed = false;
+            for (i, l) in all.iter().enumerate() {
+                let v = self.slaves[l.from.slave].get_value(l.from.vr, l.ty).map_err(err)?;
+                if last[i].as_ref() != Some(&v) {
+                    changed = true;
+                    self.slaves[l.to.slave].set_value(l.to.vr, &v).map_err(err)?;
+                    last[i] = Some(v);
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        for s in self.slaves.iter_mut() {
+            s.exit_initialization_mode().map_err(err)?;
+        }
+        Ok(())
+    }
+
+    /// Runs from `cfg.start` to `cfg.stop`. The observer is called after initialization (at
+    /// `start`) and after every communication step; a failure keeps what the observer has
+    /// already received and returns the failing call with its time.
+    pub fn run(
+        &mut self,
+        cfg: &RunConfig,
+        observer: &mut dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String>,
+    ) -> (RunStats, Result<(), RunError>) {
+        let wall0 = Instant::now();
+        let mut observer_time = Duration::ZERO;
+        let n_slaves = self.slaves.len();
+        let links = self.links.clone();
+        let mut timed = Timed::new(&mut self.slaves);
+        let mut stats = RunStats::default();
+        let mut iterations: Vec<u32> = Vec::new();
+        let result = run_inner(cfg, n_slaves, &links, &mut timed, observer, &mut observer_time, &mut stats, &mut iterations);
+        stats.slaves = timed.stats.clone();
+        stats.wall_seconds = wall0.elapsed().as_secs_f64();
+        stats.observer_seconds = observer_time.as_secs_f64();
+        stats.master_overhead_seconds =
+            (stats.wall_seconds - timed.total_call_seconds() - stats.observer_seconds).max(0.0);
+        stats.iterations_total = iterations.iter().map(|&i| i as u64).sum();
+        stats.iterations_max = iterations.iter().copied().max().unwrap_or(0);
+        stats.iterations_mean =
+            if iterations.is_empty() { 0.0 } else { stats.iterations_total as f64 / iterations.len() as f64 };
+        (stats, result)
+    }
+}
+
+/// Sets the input of link `l` from its source polynomial `c` over a step of length h.
+fn apply_real_input(
+    timed: &mut Timed<'_>,
+    caps: &[Capabilities],
+    l: &Link,
+    c: [f64; 3],
+    order: u32,
+    h: f64,
+) -> Result<(), SlaveError> {
+    let target = l.to.slave;
+    let cap = caps[target];
+    let deriv_order = if cap.can_interpolate_inputs { order.min(cap.max_output_derivative_order) } else { 0 };
+    if order == 0 || deriv_order == 0 {
+        // zero-order hold: the polynomial's mean over [t_n, t_n + h]
+        let mean = c[0] + c[1] * h / 2.0 + c[2] * h * h / 3.0;
+        timed.call(target, |s| s.set_real(&[l.to.vr], &[mean]))
+    } else {
+        timed.call(target, |s| s.set_real(&[l.to.vr], &[c[0]]))?;
+        let mut ord = vec![1];
+        let mut val = vec![c[1]];
+        if deriv_order >= 2 {
+            ord.push(2);
+            val.push(2.0 * c[2]);
+        }
+        let vrs = vec![l.to.vr; ord.len()];
+        timed.call(target, |s| s.set_real_input_derivatives(&vrs, &ord, &val))
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_inner(
+    cfg: &RunConfig,
+    n_slaves: usize,
+    links: &[Link],
+    timed: &mut Timed<'_>,
+    observer: &mut dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String>,
+    observer_time: &mut Duration,
+    stats: &mut RunStats,
+    iterations: &mut Vec<u32>,
+) -> Result<(), RunError> {
+    let h = cfg.step;
+    if !(h > 0.0 && h.is_finite()) {
+        return Err(RunError::Config(format!("the communication step must be positive, got {h}")));
+    }
+    if !(cfg.stop > cfg.start) {
+        return Err(RunError::Config(format!(
+            "stop time {} must be after start time {}",
+            cfg.stop, cfg.start
+        )));
+    }
+    if cfg.extrapolation > 2 {
+        return Err(RunError::Config(format!(
+            "extrapolation order {} is not supported; use 0, 1 or 2",
+            cfg.extrapolation
+        )));
+    }
+    let caps: Vec<Capabilities> = timed.slaves.iter().map(|s| s.capabilities()).collect();
+    if let Scheme::Iterated { .. } = cfg.scheme {
+        for (i, c) in caps.iter().enumerate() {
+            if !c.can_get_and_set_state {
+                return Err(RunError::Config(format!(
+                    "the iterated scheme needs fmi2Get/SetFMUstate, which instance '{}' does not support (canGetAndSetFMUstate=false); use --scheme gauss-seidel or jacobi",
+                    timed.slaves[i].name()
+                )));
+            }
+        }
+    }
+    let order: Vec<usize> = match &cfg.scheme {
+        Scheme::GaussSeidel { order } if !order.is_empty() => {
+            let mut seen = vec![false; n_slaves];
+            for &i in order {
+                if i >= n_slaves || seen[i] {
+                    return Err(RunError::Config(format!("Gauss–Seidel order {order:?} is not a permutation of the instances")));
+                }
+                seen[i] = true;
+            }
+            let mut o = order.clone();
+            o.extend((0..n_slaves).filter(|i| !seen[*i]));
+            o
+        }
+        _ => dependency_order(n_slaves, links),
+    };
+
+    let (sources, src_of_link) = real_sources(links);
+    let t0 = cfg.start;
+    let mut hist: Vec<History> = vec![History::default(); sources.len()];
+    let read_sources = |timed: &mut Timed<'_>, out: &mut [f64], only_slave: Option<usize>| -> Result<(), SlaveError> {
+        for (k, src) in sources.iter().enumerate() {
+            if only_slave.is_none_or(|s| s == src.slave) {
+                let mut v = [0.0];
+                timed.call(src.slave, |s| s.get_real(&[src.vr], &mut v))?;
+                out[k] = v[0];
+            }
+        }
+        Ok(())
+    };
+    let mut y = vec![0.0; sources.len()];
+    read_sources(timed, &mut y, None).map_err(|source| RunError::Slave { time: t0, source })?;
+    for (k, v) in y.iter().enumerate() {
+        hist[k].push(t0, *v);
+    }
+    let mut call_observer = |info: StepInfo, timed: &mut Timed<'_>, observer_time: &mut Duration| -> Result<(), RunError> {
+        let o0 = Instant::now();
+        let r = observer(info, timed.slaves).map_err(|message| RunError::Observer { time: info.time, message });
+        *observer_time += o0.elapsed();
+        r
+    };
+    call_observer(StepInfo { time: t0, step_index: 0, iterations: 0 }, timed, observer_time)?;
+
+    let span = cfg.stop - cfg.start;
+    let n_steps = {
+        let n = (span / h).round();
+        if (n * h - span).abs() <= 1e-9 * span.abs().max(h) { n as u64 } else { (span / h).ceil() as u64 }
+    };
+    let p = cfg.extrapolation;
+    // non-real links: zero-order hold of the newest known source value
+    let set_discrete = |timed: &mut Timed<'_>, l: &Link| -> Result<(), SlaveError> {
+        let v = timed.call(l.from.slave, |s| s.get_value(l.from.vr, l.ty))?;
+        timed.call(l.to.slave, |s| s.set_value(l.to.vr, &v))
+    };
+
+    for n in 0..n_steps {
+        let t_n = t0 + n as f64 * h;
+        let t_next = if n + 1 == n_steps { cfg.stop } else { t0 + (n + 1) as f64 * h };
+        let hn = t_next - t_n;
+        let fail = |source| RunError::Slave { time: t_n, source };
+        let mut iters = 1u32;
+        match &cfg.scheme {
+            Scheme::Jacobi => {
+                for (li, l) in links.iter().enumerate() {
+                    match src_of_link[li] {
+                        Some(k) => {
+                            let c = hist[k].polynomial(p, t_n, None);
+                            apply_real_input(timed, &caps, l, c, p, hn).map_err(fail)?;
+                        }
+                        None => set_discrete(timed, l).map_err(fail)?,
+                    }
+                }
+                for i in 0..n_slaves {
+                    timed.do_step(i, t_n, hn, true).map_err(fail)?;
+                }
+                read_sources(timed, &mut y, None).map_err(fail)?;
+            }
+            Scheme::GaussSeidel { .. } => {
+                let mut done = vec![false; n_slaves];
+                for &i in &order {
+                    for (li, l) in links.iter().enumerate() {
+                        if l.to.slave != i {
+                            continue;
+                        }
+                        match src_of_link[li] {
+                            Some(k) => {
+                                let extra = if done[l.from.slave] { Some((t_next, y[k])) } else { None };
+                                let c = hist[k].polynomial(p, t_n, extra);
+                                apply_real_input(timed, &caps, l, c, p, hn).map_err(fail)?;
+                            }
+                            None => set_discrete(timed, l).map_err(fail)?,
+                        }
+                    }
+                    timed.do_step(i, t_n, hn, true).map_err(fail)?;
+                    done[i] = true;
+                    read_sources(timed, &mut y, Some(i)).map_err(fail)?;
+                }
+            }
+            Scheme::Iterated { rel_tol, max_iter, acceleration } => {
+                for i in 0..n_slaves {
+                    timed.call(i, |s| s.save_state()).map_err(fail)?;
+                }
+                let q = p.max(1);
+                let nominal: Vec<f64> = hist.iter().map(|hh| hh.nominal.max(1e-300)).collect();
+                // guess: extrapolation to t_n+1 (scaled by the nominal values)
+                let mut guess: Vec<f64> = hist
+                    .iter()
+                    .map(|hh| {
+                        let c = hh.polynomial(p, t_n, None);
+                        c[0] + c[1] * hn + c[2] * hn * hn
+                    })
+                    .collect();
+                let mut aitken = Aitken::new(1.0);
+                let mut iqn = IqnIls::new();
+                let mut converged = false;
+                let mut k = 0u32;
+                loop {
+                    k += 1;
+                    for (li, l) in links.iter().enumerate() {
+                        match src_of_link[li] {
+                            Some(s) => {
+                                let c = hist[s].polynomial(q, t_n, Some((t_next, guess[s])));
+                                apply_real_input(timed, &caps, l, c, q, hn).map_err(fail)?;
+                            }
+                            None => set_discrete(timed, l).map_err(fail)?,
+                        }
+                    }
+                    for i in 0..n_slaves {
+                        timed.do_step(i, t_n, hn, false).map_err(fail)?;
+                    }
+                    read_sources(timed, &mut y, None).map_err(fail)?;
+                    let ok = y.iter().zip(&guess).zip(&nominal).all(|((a, g), nom)| (a - g).abs() <= rel_tol * nom);
+                    if ok || sources.is_empty() {
+                        converged = true;
+                        break;
+                    }
+                    if k >= *max_iter {
+                        break;
+                    }
+                    // next guess in scaled variables
+                    let xs: Vec<f64> = guess.iter().zip(&nominal).map(|(g, s)| g / s).collect();
+                    let hs: Vec<f64> = y.iter().zip(&nominal).map(|(g, s)| g / s).collect();
+                    let next = match acceleration {
+                        Acceleration::None => hs.clone(),
+                        Acceleration::Aitken => aitken.next(&xs, &hs),
+                        Acceleration::IqnIls => iqn.next(&xs, &hs),
+                    };
+                    guess = next.iter().zip(&nominal).map(|(g, s)| g * s).collect();
+                    for i in 0..n_slaves {
+                        timed.call(i, |s| s.restore_state()).map_err(fail)?;
+                        timed.stats[i].rollbacks += 1;
+                    }
+                }
+                if !converged {
+                    stats.steps_not_converged += 1;
+                }
+                iters = k;
+                iterations.push(k);
+            }
+        }
+        for (k, v) in y.iter().enumerate() {
+            hist[k].push(t_next, *v);
+        }
+        stats.steps = n + 1;
+        call_observer(StepInfo { time: t_next, step_index: n + 1, iterations: iters }, timed, observer_time)?;
+    }
+    for i in 0..n_slaves {
+        timed.call(i, |s| s.terminate()).map_err(|source| RunError::Slave { time: cfg.stop, source })?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A quadratic through three points is reproduced exactly (up to round-off) by the fit,
+    /// and a line through two.
+    #[test]
+    fn polynomial_fit_reproduces_polynomials() {
+        let f = |t: f64| 1.5 - 2.0 * (t - 3.0) + 0.25 * (t - 3.0).powi(2);
+        let pts = [(2.8, f(2.8)), (2.9, f(2.9)), (3.0, f(3.0))];
+        let c = fit_polynomial(&pts, 3.0);
+        assert!((c[0] - 1.5).abs() < 1e-12 && (c[1] + 2.0).abs() < 1e-10 && (c[2] - 0.25).abs() < 1e-8);
+        let c = fit_polynomial(&[(0.0, 1.0), (1.0, 3.0)], 1.0);
+        assert!((c[0] - 3.0).abs() < 1e-15 && (c[1] - 2.0).abs() < 1e-15 && c[2] == 0.0);
+    }
+
+    /// Dependency order: an acyclic chain comes out sorted; in a 2-cycle the first-listed slave
+    /// goes first.
+    #[test]
+    fn dependency_order_rules() {
+        let l = |a: usize, b: usize| Link { from: VarRef { slave: a, vr: 0 }, to: VarRef { slave: b, vr: 0 }, ty: VarType::Real };
+        assert_eq!(dependency_order(3, &[l(2, 1), l(1, 0)]), vec![2, 1, 0]);
+        assert_eq!(dependency_order(2, &[l(0, 1), l(1, 0)]), vec![0, 1]);
+    }
+}

@@ -1,0 +1,679 @@
+//! Importing FMI 2.0 Co-Simulation FMUs: unpack safely, read and check the model description,
+//! load the shared library, resolve every function, and call it through a safe wrapper
+//! ([`Instance`]) that turns every non-OK status into an error carrying the FMU's last log
+//! message.
+
+#![allow(non_upper_case_globals)]
+
+pub mod unpack;
+
+use crate::algorithm::{Capabilities, Slave, SlaveError};
+use fmi2::abi::*;
+use fmi2::description::ModelDescription;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+/// What can go wrong when importing an FMU. Each message names the file and what to do.
+#[derive(Debug, thiserror::Error)]
+pub enum ImportError {
+    #[error("{}: {message}", path.display())]
+    Io { path: PathBuf, message: String },
+    #[error("{}: not a valid zip archive ({message}); rebuild or re-export the FMU", path.display())]
+    CorruptArchive { path: PathBuf, message: String },
+    #[error("{}: unsafe archive entry '{entry}': {message}; the archive was rejected, re-export it without such entries", path.display())]
+    UnsafeEntry { path: PathBuf, entry: String, message: String },
+    #[error("{}: archive rejected: {message}", path.display())]
+    AbsurdArchive { path: PathBuf, message: String },
+    #[error("{}: no modelDescription.xml at the archive root; an FMU must contain one", path.display())]
+    MissingDescription { path: PathBuf },
+    #[error("{}: modelDescription.xml is invalid: {message}", path.display())]
+    BadDescription { path: PathBuf, message: String },
+    #[error("{}: fmiVersion is '{found}', but this master runs FMI 2.0 only; export the model as an FMI 2.0 FMU", path.display())]
+    WrongVersion { path: PathBuf, found: String },
+    #[error("{}: the FMU has no <CoSimulation> element (Model Exchange only); export it for Co-Simulation", path.display())]
+    NoCoSimulation { path: PathBuf },
+    #[error("{}: missing binary '{expected}' for this platform; the FMU must contain binaries/{platform}/<modelIdentifier>.so (modelIdentifier '{identifier}')", path.display())]
+    MissingBinary { path: PathBuf, expected: String, platform: String, identifier: String },
+    #[error("{}: cannot load the shared library: {message}", path.display())]
+    Load { path: PathBuf, message: String },
+    #[error("{}: the shared library does not export the required function '{function}'; it is not a complete FMI 2.0 Co-Simulation binary", path.display())]
+    MissingFunction { path: PathBuf, function: String },
+    #[error("{}: {message}", path.display())]
+    Instantiate { path: PathBuf, message: String },
+}
+
+/// Per-instance logging context handed to the FMU as `componentEnvironment`.
+#[derive(Debug)]
+pub struct LogContext {
+    pub instance: String,
+    pub quiet: bool,
+    /// The last message the FMU logged (any status).
+    pub last: Mutex<Option<String>>,
+    /// Every message, when capture is on (tests).
+    pub captured: Mutex<Vec<(i32, String)>>,
+}
+
+extern "C" {
+    fn cosim_fmi2_logger(env: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char, ...);
+    fn cosim_fmi2_calloc(nobj: usize, size: usize) -> *mut c_void;
+    fn cosim_fmi2_free(obj: *mut c_void);
+}
+
+/// Receives every formatted log message from the C shim.
+///
+/// # Safety
+/// `env` is null or a `LogContext` pointer that outlives the instance; the strings are null or
+/// NUL-terminated.
+#[no_mangle]
+pub unsafe extern "C" fn cosim_log_sink(env: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+    let s = |p: *const c_char| -> String {
+        if p.is_null() {
+            String::new()
+        } else {
+            // SAFETY: the C shim passes NUL-terminated strings (or null, handled above).
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    let msg = s(message);
+    let cat = s(category);
+    let name_from_fmu = s(instance);
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        // SAFETY: env is the LogContext we passed at instantiation (see Instance::new), alive
+        // until after fmi2FreeInstance.
+        let ctx: Option<&LogContext> = unsafe { (env as *const LogContext).as_ref() };
+        let name = ctx.map(|c| c.instance.clone()).unwrap_or(name_from_fmu);
+        let quiet = ctx.map(|c| c.quiet).unwrap_or(false);
+        if let Some(c) = ctx {
+            if let Ok(mut l) = c.last.lock() {
+                *l = Some(msg.clone());
+            }
+            if let Ok(mut v) = c.captured.lock() {
+                if v.len() < 1000 {
+                    v.push((status, msg.clone()));
+                }
+            }
+        }
+        let level = match status {
+            fmi2OK => "info",
+            fmi2Warning => "warning",
+            fmi2Discard => "discard",
+            fmi2Error => "error",
+            fmi2Fatal => "fatal",
+            _ => "log",
+        };
+        if !(quiet && status == fmi2OK) {
+            if cat.is_empty() {
+                eprintln!("[{name}] {level}: {msg}");
+            } else {
+                eprintln!("[{name}] {level} ({cat}): {msg}");
+            }
+        }
+    }));
+    let _ = r;
+}
+
+/// All FMI 2.0 functions a Co-Simulation FMU must export.
+pub struct Api {
+    pub get_types_platform: fmi2GetTypesPlatformTYPE,
+    pub get_version: fmi2GetVersionTYPE,
+    pub set_debug_logging: fmi2SetDebugLoggingTYPE,
+    pub instantiate: fmi2InstantiateTYPE,
+    pub free_instance: fmi2FreeInstanceTYPE,
+    pub setup_experiment: fmi2SetupExperimentTYPE,
+    pub enter_initialization_mode: fmi2EnterInitializationModeTYPE,
+    pub exit_initialization_mode: fmi2ExitInitializationModeTYPE,
+    pub terminate: fmi2TerminateTYPE,
+    pub reset: fmi2ResetTYPE,
+    pub get_real: fmi2GetRealTYPE,
+    pub get_integer: fmi2GetIntegerTYPE,
+    pub get_boolean: fmi2GetBooleanTYPE,
+    pub get_string: fmi2GetStringTYPE,
+    pub set_real: fmi2SetRealTYPE,
+    pub set_integer: fmi2SetIntegerTYPE,
+    pub set_boolean: fmi2SetBooleanTYPE,
+    pub set_string: fmi2SetStringTYPE,
+    pub get_fmu_state: fmi2GetFMUstateTYPE,
+    pub set_fmu_state: fmi2SetFMUstateTYPE,
+    pub free_fmu_state: fmi2FreeFMUstateTYPE,
+    pub serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE,
+    pub serialize_fmu_state: fmi2SerializeFMUstateTYPE,
+    pub deserialize_fmu_state: fmi2DeSerializeFMUstateTYPE,
+    pub get_directional_derivative: fmi2GetDirectionalDerivativeTYPE,
+    pub set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE,
+    pub get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE,
+    pub do_step: fmi2DoStepTYPE,
+    pub cancel_step: fmi2CancelStepTYPE,
+    pub get_status: fmi2GetStatusTYPE,
+    pub get_real_status: fmi2GetRealStatusTYPE,
+    pub get_integer_status: fmi2GetIntegerStatusTYPE,
+    pub get_boolean_status: fmi2GetBooleanStatusTYPE,
+    pub get_string_status: fmi2GetStringStatusTYPE,
+    /// Keeps the library loaded while any function pointer is alive.
+    _lib: libloading::Library,
+}
+
+impl Api {
+    fn load(lib_path: &Path, fmu_path: &Path) -> Result<Api, ImportError> {
+        // SAFETY: loading a shared library runs its initialisers; an FMU binary is trusted code
+        // by the nature of FMI (the user chose to run it).
+        let lib = unsafe { libloading::Library::new(lib_path) }
+            .map_err(|e| ImportError::Load { path: fmu_path.to_path_buf(), message: e.to_string() })?;
+        macro_rules! sym {
+            ($name:literal, $t:ty) => {{
+                // SAFETY: the symbol's type is the FMI 2.0 header typedef for that name.
+                let s: Result<libloading::Symbol<$t>, _> = unsafe { lib.get(concat!($name, "\0").as_bytes()) };
+                match s {
+                    Ok(f) => *f,
+                    Err(_) => {
+                        return Err(ImportError::MissingFunction { path: fmu_path.to_path_buf(), function: $name.to_string() })
+                    }
+                }
+            }};
+        }
+        Ok(Api {
+            get_types_platform: sym!("fmi2GetTypesPlatform", fmi2GetTypesPlatformTYPE),
+            get_version: sym!("fmi2GetVersion", fmi2GetVersionTYPE),
+            set_debug_logging: sym!("fmi2SetDebugLogging", fmi2SetDebugLoggingTYPE),
+            instantiate: sym!("fmi2Instantiate", fmi2InstantiateTYPE),
+            free_instance: sym!("fmi2FreeInstance", fmi2FreeInstanceTYPE),
+            setup_experiment: sym!("fmi2SetupExperiment", fmi2SetupExperimentTYPE),
+            enter_initialization_mode: sym!("fmi2EnterInitializationMode", fmi2EnterInitializationModeTYPE),
+            exit_initialization_mode: sym!("fmi2ExitInitializationMode", fmi2ExitInitializationModeTYPE),
+            terminate: sym!("fmi2Terminate", fmi2TerminateTYPE),
+            reset: sym!("fmi2Reset", fmi2ResetTYPE),
+            get_real: sym!("fmi2GetReal", fmi2GetRealTYPE),
+            get_integer: sym!("fmi2GetInteger", fmi2GetIntegerTYPE),
+            get_boolean: sym!("fmi2GetBoolean", fmi2GetBooleanTYPE),
+            get_string: sym!("fmi2GetString", fmi2GetStringTYPE),
+            set_real: sym!("fmi2SetReal", fmi2SetRealTYPE),
+            set_integer: sym!("fmi2SetInteger", fmi2SetIntegerTYPE),
+            set_boolean: sym!("fmi2SetBoolean", fmi2SetBooleanTYPE),
+            set_string: sym!("fmi2SetString", fmi2SetStringTYPE),
+            get_fmu_state: sym!("fmi2GetFMUstate", fmi2GetFMUstateTYPE),
+            set_fmu_state: sym!("fmi2SetFMUstate", fmi2SetFMUstateTYPE),
+            free_fmu_state: sym!("fmi2FreeFMUstate", fmi2FreeFMUstateTYPE),
+            serialized_fmu_state_size: sym!("fmi2SerializedFMUstateSize", fmi2SerializedFMUstateSizeTYPE),
+            serialize_fmu_state: sym!("fmi2SerializeFMUstate", fmi2SerializeFMUstateTYPE),
+            deserialize_fmu_state: sym!("fmi2DeSerializeFMUstate", fmi2DeSerializeFMUstateTYPE),
+            get_directional_derivative: sym!("fmi2GetDirectionalDerivative", fmi2GetDirectionalDerivativeTYPE),
+            set_real_input_derivatives: sym!("fmi2SetRealInputDerivatives", fmi2SetRealInputDerivativesTYPE),
+            get_real_output_derivatives: sym!("fmi2GetRealOutputDerivatives", fmi2GetRealOutputDerivativesTYPE),
+            do_step: sym!("fmi2DoStep", fmi2DoStepTYPE),
+            cancel_step: sym!("fmi2CancelStep", fmi2CancelStepTYPE),
+            get_status: sym!("fmi2GetStatus", fmi2GetStatusTYPE),
+            get_real_status: sym!("fmi2GetRealStatus", fmi2GetRealStatusTYPE),
+            get_integer_status: sym!("fmi2GetIntegerStatus", fmi2GetIntegerStatusTYPE),
+            get_boolean_status: sym!("fmi2GetBooleanStatus", fmi2GetBooleanStatusTYPE),
+            get_string_status: sym!("fmi2GetStringStatus", fmi2GetStringStatusTYPE),
+            _lib: lib,
+        })
+    }
+}
+
+/// An unpacked, checked and loaded FMU. Instances share it.
+pub struct Fmu {
+    /// The archive it came from.
+    pub path: PathBuf,
+    pub description: ModelDescription,
+    /// Unpack directory (removed on drop).
+    pub dir: tempdir::TempDir,
+    pub api: Option<Arc<Api>>,
+    /// Problems found by the semantic checks of the model description (not fatal).
+    pub warnings: Vec<String>,
+}
+
+/// A tiny owned temporary directory (removed on drop).
+pub mod tempdir {
+    use std::path::{Path, PathBuf};
+
+    #[derive(Debug)]
+    pub struct TempDir(PathBuf);
+
+    impl TempDir {
+        /// Creates a fresh directory under the system temp dir.
+        pub fn new(prefix: &str) -> std::io::Result<TempDir> {
+            let base = std::env::temp_dir();
+            let pid = std::process::id();
+            for i in 0..10_000u32 {
+                let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.subsec_nanos()).unwrap_or(0);
+                let p = base.join(format!("{prefix}-{pid}-{nanos:08x}-{i}"));
+                match std::fs::create_dir(&p) {
+                    Ok(()) => return Ok(TempDir(p)),
+                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                    Err(e) => return Err(e),
+                }
+            }
+            Err(std::io::Error::other("cannot create a temporary directory"))
+        }
+        pub fn path(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+/// `file://` URI of a local absolute path (RFC 3986: unreserved characters and '/' kept,
+/// everything else percent-encoded).
+pub fn file_uri(path: &Path) -> String {
+    let s = path.to_string_lossy();
+    let mut out = String::from("file://");
+    for b in s.bytes() {
+        let keep = b.is_ascii_alphanumeric() || matches!(b, b'-' | b'.' | b'_' | b'~' | b'/');
+        if keep {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
+/// Reads and checks the model description of an archive without loading any binary.
+pub fn read_description(path: &Path) -> Result<ModelDescription, ImportError> {
+    let bytes = unpack::read_entry(path, "modelDescription.xml", 64 << 20)?
+        .ok_or_else(|| ImportError::MissingDescription { path: path.to_path_buf() })?;
+    parse_description(path, &bytes)
+}
+
+fn parse_description(path: &Path, bytes: &[u8]) -> Result<ModelDescription, ImportError> {
+    let text = std::str::from_utf8(bytes)
+        .map_err(|e| ImportError::BadDescription { path: path.to_path_buf(), message: format!("not UTF-8: {e}") })?;
+    // Check the version before the full parse so that an FMI 1.0/3.0 file gets the clear message.
+    if let Ok(root) = fmi2::xml::Element::parse(text) {
+        let v = root.get("fmiVersion").unwrap_or("").to_string();
+        if v != "2.0" {
+            return Err(ImportError::WrongVersion { path: path.to_path_buf(), found: v });
+        }
+    }
+    let md = ModelDescription::from_xml(text)
+        .map_err(|e| ImportError::BadDescription { path: path.to_path_buf(), message: e.to_string() })?;
+    if md.fmi_version != "2.0" {
+        return Err(ImportError::WrongVersion { path: path.to_path_buf(), found: md.fmi_version.clone() });
+    }
+    if md.co_simulation.is_none() {
+        return Err(ImportError::NoCoSimulation { path: path.to_path_buf() });
+    }
+    Ok(md)
+}
+
+impl Fmu {
+    /// Unpacks and checks the archive, then loads the binary and resolves every function.
+    pub fn load(path: &Path) -> Result<Fmu, ImportError> {
+        let mut fmu = Fmu::unpack(path)?;
+        fmu.load_binary()?;
+        Ok(fmu)
+    }
+
+    /// Unpacks and checks the archive (description, binary present) without loading code.
+    pub fn unpack(path: &Path) -> Result<Fmu, ImportError> {
+        if !path.exists() {
+            return Err(ImportError::Io {
+                path: path.to_path_buf(),
+                message: "file not found; check the path (relative paths in a system file are relative to that file)".into(),
+            });
+        }
+        let dir = tempdir::TempDir::new("cosim-fmu")
+            .map_err(|e| ImportError::Io { path: std::env::temp_dir(), message: format!("cannot create a temporary directory: {e}") })?;
+        unpack::unpack(path, dir.path(), unpack::Limits::default())?;
+        let md_path = dir.path().join("modelDescription.xml");
+        let bytes = std::fs::read(&md_path).map_err(|_| ImportError::MissingDescription { path: path.to_path_buf() })?;
+        let md = parse_description(path, &bytes)?;
+        let warnings = md.check();
+        let fmu = Fmu { path: path.to_path_buf(), description: md, dir, api: None, warnings };
+        let lib = fmu.binary_path();
+        if !lib.is_file() {
+            let cs = fmu.co_simulation();
+            return Err(ImportError::MissingBinary {
+                path: path.to_path_buf(),
+                expected: format!("binaries/{}/{}.{}", fmi2::package::platform_folder(), cs.model_identifier, fmi2::package::library_extension()),
+                platform: fmi2::package::platform_folder().to_string(),
+                identifier: cs.model_identifier.clone(),
+            });
+        }
+        Ok(fmu)
+    }
+
+    fn co_simulation(&self) -> &fmi2::description::CoSimulation {
+        self.description.co_simulation.as_ref().expect("checked in unpack")
+    }
+
+    /// Where the binary for this platform is after unpacking.
+    pub fn binary_path(&self) -> PathBuf {
+        let cs = self.co_simulation();
+        self.dir
+            .path()
+            .join("binaries")
+            .join(fmi2::package::platform_folder())
+            .join(format!("{}.{}", cs.model_identifier, fmi2::package::library_extension()))
+    }
+
+    /// Loads the shared library and resolves every function.
+    pub fn load_binary(&mut self) -> Result<(), ImportError> {
+        if self.api.is_none() {
+            let api = Api::load(&self.binary_path(), &self.path)?;
+            // SAFETY: fmi2GetVersion takes no arguments and returns a static string.
+            let v = unsafe { (api.get_version)() };
+            let v = if v.is_null() { String::new() } else { unsafe { CStr::from_ptr(v) }.to_string_lossy().into_owned() };
+            if v != "2.0" {
+                return Err(ImportError::WrongVersion { path: self.path.clone(), found: format!("{v} (reported by fmi2GetVersion)") });
+            }
+            self.api = Some(Arc::new(api));
+        }
+        Ok(())
+    }
+
+    /// The resources directory as a `file://` URI.
+    pub fn resource_uri(&self) -> String {
+        file_uri(&self.dir.path().join("resources"))
+    }
+
+    /// Capabilities relevant to the coupling schemes.
+    pub fn capabilities(&self) -> Capabilities {
+        let cs = self.co_simulation();
+        Capabilities {
+            can_get_and_set_state: cs.can_get_and_set_fmu_state,
+            can_interpolate_inputs: cs.can_interpolate_inputs,
+            max_output_derivative_order: cs.max_output_derivative_order,
+        }
+    }
+
+    /// Creates an instance (fmi2Instantiate with the description's GUID, or `guid` if given).
+    pub fn instantiate(&self, name: &str, quiet: bool, logging_on: bool) -> Result<Instance, ImportError> {
+        self.instantiate_with_guid(name, quiet, logging_on, None)
+    }
+
+    /// As [`Fmu::instantiate`], with an explicit GUID (tests use a wrong one).
+    pub fn instantiate_with_guid(&self, name: &str, quiet: bool, logging_on: bool, guid: Option<&str>) -> Result<Instance, ImportError> {
+        let api = self.api.clone().ok_or_else(|| ImportError::Load { path: self.path.clone(), message: "binary not loaded".into() })?;
+        let ctx = Box::new(LogContext { instance: name.to_string(), quiet, last: Mutex::new(None), captured: Mutex::new(Vec::new()) });
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(cosim_fmi2_logger),
+            allocateMemory: Some(cosim_fmi2_calloc),
+            freeMemory: Some(cosim_fmi2_free),
+            stepFinished: None,
+            componentEnvironment: &*ctx as *const LogContext as *mut c_void,
+        });
+        let cname = CString::new(name).map_err(|_| ImportError::Instantiate { path: self.path.clone(), message: "instance name contains NUL".into() })?;
+        let guid = guid.unwrap_or(&self.description.guid);
+        let cguid = CString::new(guid).map_err(|_| ImportError::Instantiate { path: self.path.clone(), message: "GUID contains NUL".into() })?;
+        let curi = CString::new(self.resource_uri()).map_err(|_| ImportError::Instantiate { path: self.path.clone(), message: "resource path contains NUL".into() })?;
+        // SAFETY: all strings are NUL-terminated and outlive the call; `callbacks` and `ctx` are
+        // boxed and stored in the Instance, so they outlive the component (freed in Drop after
+        // fmi2FreeInstance).
+        let comp = unsafe {
+            (api.instantiate)(cname.as_ptr(), fmi2CoSimulation, cguid.as_ptr(), curi.as_ptr(), &*callbacks, fmi2False, if logging_on { fmi2True } else { fmi2False })
+        };
+        if comp.is_null() {
+            let last = ctx.last.lock().ok().and_then(|l| l.clone()).unwrap_or_else(|| "no message".into());
+            return Err(ImportError::Instantiate {
+                path: self.path.clone(),
+                message: format!("fmi2Instantiate of '{name}' failed: {last}"),
+            });
+        }
+        Ok(Instance {
+            api,
+            comp,
+            name: name.to_string(),
+            ctx,
+            _callbacks: callbacks,
+            state: std::ptr::null_mut(),
+            caps: self.capabilities(),
+            string_buf: Vec::new(),
+        })
+    }
+}
+
+/// One FMU instance. All calls check the status; Drop frees the FMU state and the instance.
+pub struct Instance {
+    api: Arc<Api>,
+    comp: fmi2Component,
+    name: String,
+    ctx: Box<LogContext>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+    state: fmi2FMUstate,
+    caps: Capabilities,
+    string_buf: Vec<CString>,
+}
+
+impl Instance {
+    fn check(&self, function: &str, status: fmi2Status) -> Result<(), SlaveError> {
+        if status == fmi2OK || status == fmi2Warning {
+            return Ok(());
+        }
+        let last = self.ctx.last.lock().ok().and_then(|l| l.clone());
+        let message = match last {
+            Some(m) => format!("{} ({})", m, status_name(status)),
+            None => format!("returned {} without a log message", status_name(status)),
+        };
+        Err(SlaveError { instance: self.name.clone(), function: function.to_string(), message })
+    }
+
+    fn clear_last(&self) {
+        if let Ok(mut l) = self.ctx.last.lock() {
+            *l = None;
+        }
+    }
+
+    /// Messages the FMU logged so far (status, text), at most 1000.
+    pub fn captured_messages(&self) -> Vec<(i32, String)> {
+        self.ctx.captured.lock().map(|v| v.clone()).unwrap_or_default()
+    }
+
+    /// fmi2SerializedFMUstateSize + fmi2SerializeFMUstate of the saved snapshot.
+    pub fn serialize_state(&mut self) -> Result<Vec<u8>, SlaveError> {
+        if self.state.is_null() {
+            self.save_state()?;
+        }
+        let mut size = 0usize;
+        self.clear_last();
+        // SAFETY: comp is live; state was produced by this instance; size is a valid out-pointer.
+        let s = unsafe { (self.api.serialized_fmu_state_size)(self.comp, self.state, &mut size) };
+        self.check("fmi2SerializedFMUstateSize", s)?;
+        let mut buf = vec![0u8; size];
+        // SAFETY: buf has `size` bytes.
+        let s = unsafe { (self.api.serialize_fmu_state)(self.comp, self.state, buf.as_mut_ptr() as *mut fmi2Byte, size) };
+        self.check("fmi2SerializeFMUstate", s)?;
+        Ok(buf)
+    }
+
+    /// fmi2DeSerializeFMUstate into the snapshot slot, then fmi2SetFMUstate.
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<(), SlaveError> {
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        self.clear_last();
+        // SAFETY: bytes is valid for its length; st is an out-pointer.
+        let s = unsafe { (self.api.deserialize_fmu_state)(self.comp, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st) };
+        self.check("fmi2DeSerializeFMUstate", s)?;
+        if !self.state.is_null() {
+            // SAFETY: the old state belongs to this instance.
+            unsafe { (self.api.free_fmu_state)(self.comp, &mut self.state) };
+        }
+        self.state = st;
+        self.restore_state()
+    }
+
+    /// fmi2Reset.
+    pub fn reset(&mut self) -> Result<(), SlaveError> {
+        self.clear_last();
+        // SAFETY: comp is live.
+        let s = unsafe { (self.api.reset)(self.comp) };
+        self.check("fmi2Reset", s)
+    }
+}
+
+impl Slave for Instance {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        self.caps
+    }
+
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), SlaveError> {
+        self.clear_last();
+        // SAFETY: comp is a live component of this library.
+        let s = unsafe {
+            (self.api.setup_experiment)(self.comp, fmi2False, 0.0, start, if stop.is_some() { fmi2True } else { fmi2False }, stop.unwrap_or(0.0))
+        };
+        self.check("fmi2SetupExperiment", s)
+    }
+
+    fn enter_initialization_mode(&mut self) -> Result<(), SlaveError> {
+        self.clear_last();
+        // SAFETY: comp is live.
+        let s = unsafe { (self.api.enter_initialization_mode)(self.comp) };
+        self.check("fmi2EnterInitializationMode", s)
+    }
+
+    fn exit_initialization_mode(&mut self) -> Result<(), SlaveError> {
+        self.clear_last();
+        // SAFETY: comp is live.
+        let s = unsafe { (self.api.exit_initialization_mode)(self.comp) };
+        self.check("fmi2ExitInitializationMode", s)
+    }
+
+    fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result<(), SlaveError> {
+        assert_eq!(vr.len(), values.len());
+        self.clear_last();
+        // SAFETY: both arrays have vr.len() elements.
+        let s = unsafe { (self.api.get_real)(self.comp, vr.as_ptr(), vr.len(), values.as_mut_ptr()) };
+        self.check("fmi2GetReal", s)
+    }
+
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), SlaveError> {
+        assert_eq!(vr.len(), values.len());
+        self.clear_last();
+        // SAFETY: both arrays have vr.len() elements.
+        let s = unsafe { (self.api.set_real)(self.comp, vr.as_ptr(), vr.len(), values.as_ptr()) };
+        self.check("fmi2SetReal", s)
+    }
+
+    fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Result<(), SlaveError> {
+        assert_eq!(vr.len(), values.len());
+        self.clear_last();
+        // SAFETY: both arrays have vr.len() elements; fmi2Integer is c_int = i32.
+        let s = unsafe { (self.api.get_integer)(self.comp, vr.as_ptr(), vr.len(), values.as_mut_ptr()) };
+        self.check("fmi2GetInteger", s)
+    }
+
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), SlaveError> {
+        assert_eq!(vr.len(), values.len());
+        self.clear_last();
+        // SAFETY: both arrays have vr.len() elements.
+        let s = unsafe { (self.api.set_integer)(self.comp, vr.as_ptr(), vr.len(), values.as_ptr()) };
+        self.check("fmi2SetInteger", s)
+    }
+
+    fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> Result<(), SlaveError> {
+        assert_eq!(vr.len(), values.len());
+        let mut raw = vec![0 as fmi2Boolean; vr.len()];
+        self.clear_last();
+        // SAFETY: both arrays have vr.len() elements.
+        let s = unsafe { (self.api.get_boolean)(self.comp, vr.as_ptr(), vr.len(), raw.as_mut_ptr()) };
+        self.check("fmi2GetBoolean", s)?;
+        for (v, r) in values.iter_mut().zip(raw) {
+            *v = r != fmi2False;
+        }
+        Ok(())
+    }
+
+    fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<(), SlaveError> {
+        assert_eq!(vr.len(), values.len());
+        let raw: Vec<fmi2Boolean> = values.iter().map(|&b| if b { fmi2True } else { fmi2False }).collect();
+        self.clear_last();
+        // SAFETY: both arrays have vr.len() elements.
+        let s = unsafe { (self.api.set_boolean)(self.comp, vr.as_ptr(), vr.len(), raw.as_ptr()) };
+        self.check("fmi2SetBoolean", s)
+    }
+
+    fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>, SlaveError> {
+        let mut raw: Vec<fmi2String> = vec![std::ptr::null(); vr.len()];
+        self.clear_last();
+        // SAFETY: raw has vr.len() elements; the FMU owns the returned strings until its next call.
+        let s = unsafe { (self.api.get_string)(self.comp, vr.as_ptr(), vr.len(), raw.as_mut_ptr()) };
+        self.check("fmi2GetString", s)?;
+        Ok(raw
+            .into_iter()
+            .map(|p| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() })
+            .collect())
+    }
+
+    fn set_string(&mut self, vr: &[u32], values: &[String]) -> Result<(), SlaveError> {
+        assert_eq!(vr.len(), values.len());
+        self.string_buf = values
+            .iter()
+            .map(|v| CString::new(v.as_str()))
+            .collect::<Result<_, _>>()
+            .map_err(|_| SlaveError { instance: self.name.clone(), function: "fmi2SetString".into(), message: "a string value contains NUL".into() })?;
+        let ptrs: Vec<fmi2String> = self.string_buf.iter().map(|c| c.as_ptr()).collect();
+        self.clear_last();
+        // SAFETY: ptrs has vr.len() NUL-terminated strings kept alive in string_buf.
+        let s = unsafe { (self.api.set_string)(self.comp, vr.as_ptr(), vr.len(), ptrs.as_ptr()) };
+        self.check("fmi2SetString", s)
+    }
+
+    fn set_real_input_derivatives(&mut self, vr: &[u32], order: &[i32], values: &[f64]) -> Result<(), SlaveError> {
+        assert!(vr.len() == order.len() && vr.len() == values.len());
+        self.clear_last();
+        // SAFETY: the three arrays have vr.len() elements.
+        let s = unsafe { (self.api.set_real_input_derivatives)(self.comp, vr.as_ptr(), vr.len(), order.as_ptr(), values.as_ptr()) };
+        self.check("fmi2SetRealInputDerivatives", s)
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, no_rollback: bool) -> Result<(), SlaveError> {
+        self.clear_last();
+        // SAFETY: comp is live.
+        let s = unsafe { (self.api.do_step)(self.comp, t, h, if no_rollback { fmi2True } else { fmi2False }) };
+        if s == fmi2Pending {
+            return Err(SlaveError {
+                instance: self.name.clone(),
+                function: "fmi2DoStep".into(),
+                message: "returned fmi2Pending (asynchronous stepping is not supported by this master)".into(),
+            });
+        }
+        self.check("fmi2DoStep", s)
+    }
+
+    fn save_state(&mut self) -> Result<(), SlaveError> {
+        self.clear_last();
+        // SAFETY: passing the existing state (or null) lets the FMU reuse or allocate it.
+        let s = unsafe { (self.api.get_fmu_state)(self.comp, &mut self.state) };
+        self.check("fmi2GetFMUstate", s)
+    }
+
+    fn restore_state(&mut self) -> Result<(), SlaveError> {
+        if self.state.is_null() {
+            return Err(SlaveError { instance: self.name.clone(), function: "fmi2SetFMUstate".into(), message: "no state was saved".into() });
+        }
+        self.clear_last();
+        // SAFETY: state came from this instance.
+        let s = unsafe { (self.api.set_fmu_state)(self.comp, self.state) };
+        self.check("fmi2SetFMUstate", s)
+    }
+
+    fn terminate(&mut self) -> Result<(), SlaveError> {
+        self.clear_last();
+        // SAFETY: comp is live.
+        let s = unsafe { (self.api.terminate)(self.comp) };
+        self.check("fmi2Terminate", s)
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: comp is live until here; state belongs to it. The log context and callbacks
+        // are dropped after this body, i.e. after fmi2FreeInstance.
+        unsafe {
+            if !self.state.is_null() {
+                (self.api.free_fmu_state)(self.comp, &mut self.state);
+            }
+            (self.api.free_instance)(self.comp);
+        }
+    }
+}

@@ -1,0 +1,139 @@
+//! Safe unpacking of zip archives (.fmu, .ssp).
+
+use super::ImportError;
+use std::io::Read;
+use std::path::{Component, Path, PathBuf};
+
+/// Limits that make an archive "absurd".
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    pub max_entries: usize,
+    pub max_total_bytes: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        // Real FMUs have tens to a few thousand files and rarely exceed a few hundred MB.
+        Limits { max_entries: 20_000, max_total_bytes: 2 << 30 }
+    }
+}
+
+/// Unpacks `archive` into `dest`, rejecting entries with absolute paths or `..` components,
+/// symbolic links, and archives with more entries or more unpacked bytes than `limits` allow
+/// (the byte limit is enforced on the bytes actually written, not on the sizes the archive
+/// declares).
+pub fn unpack(archive: &Path, dest: &Path, limits: Limits) -> Result<(), ImportError> {
+    let file = std::fs::File::open(archive).map_err(|e| ImportError::Io {
+        path: archive.to_path_buf(),
+        message: format!("cannot open the archive: {e}"),
+    })?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| ImportError::CorruptArchive {
+        path: archive.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    if zip.len() > limits.max_entries {
+        return Err(ImportError::AbsurdArchive {
+            path: archive.to_path_buf(),
+            message: format!("{} entries (limit {})", zip.len(), limits.max_entries),
+        });
+    }
+    let mut total: u64 = 0;
+    for i in 0..zip.len() {
+        let mut entry = zip.by_index(i).map_err(|e| ImportError::CorruptArchive {
+            path: archive.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let name = entry.name().to_string();
+        let rel = safe_relative_path(&name).ok_or_else(|| ImportError::UnsafeEntry {
+            path: archive.to_path_buf(),
+            entry: name.clone(),
+            message: "the entry's path is absolute or leaves the unpack directory".into(),
+        })?;
+        if entry.is_symlink() {
+            return Err(ImportError::UnsafeEntry {
+                path: archive.to_path_buf(),
+                entry: name,
+                message: "symbolic links are not allowed in an archive".into(),
+            });
+        }
+        let out = dest.join(&rel);
+        if entry.is_dir() {
+            std::fs::create_dir_all(&out).map_err(|e| ImportError::Io { path: out.clone(), message: e.to_string() })?;
+            continue;
+        }
+        if let Some(parent) = out.parent() {
+            std::fs::create_dir_all(parent)
+                .map_err(|e| ImportError::Io { path: parent.to_path_buf(), message: e.to_string() })?;
+        }
+        let mut f = std::fs::File::create(&out).map_err(|e| ImportError::Io { path: out.clone(), message: e.to_string() })?;
+        let remaining = limits.max_total_bytes.saturating_sub(total);
+        let mut limited = (&mut entry).take(remaining + 1);
+        let n = std::io::copy(&mut limited, &mut f).map_err(|e| ImportError::CorruptArchive {
+            path: archive.to_path_buf(),
+            message: format!("entry '{name}': {e}"),
+        })?;
+        total += n;
+        if total > limits.max_total_bytes {
+            return Err(ImportError::AbsurdArchive {
+                path: archive.to_path_buf(),
+                message: format!("it unpacks to more than {} bytes", limits.max_total_bytes),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The entry name as a relative path inside the target, or None when it is absolute, has a
+/// drive/root prefix, or contains `..`.
+fn safe_relative_path(name: &str) -> Option<PathBuf> {
+    if name.starts_with('/') || name.starts_with('\\') || name.contains('\0') {
+        return None;
+    }
+    let p = Path::new(name);
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::Normal(s) => out.push(s),
+            Component::CurDir => {}
+            Component::ParentDir | Component::RootDir | Component::Prefix(_) => return None,
+        }
+    }
+    if out.as_os_str().is_empty() {
+        return None;
+    }
+    Some(out)
+}
+
+/// Reads one file of an archive without unpacking the rest (size-limited).
+pub fn read_entry(archive: &Path, entry_name: &str, max_bytes: u64) -> Result<Option<Vec<u8>>, ImportError> {
+    let file = std::fs::File::open(archive)
+        .map_err(|e| ImportError::Io { path: archive.to_path_buf(), message: format!("cannot open the archive: {e}") })?;
+    let mut zip = zip::ZipArchive::new(file)
+        .map_err(|e| ImportError::CorruptArchive { path: archive.to_path_buf(), message: e.to_string() })?;
+    let mut entry = match zip.by_name(entry_name) {
+        Ok(e) => e,
+        Err(zip::result::ZipError::FileNotFound) => return Ok(None),
+        Err(e) => return Err(ImportError::CorruptArchive { path: archive.to_path_buf(), message: e.to_string() }),
+    };
+    let mut buf = Vec::new();
+    (&mut entry)
+        .take(max_bytes)
+        .read_to_end(&mut buf)
+        .map_err(|e| ImportError::CorruptArchive { path: archive.to_path_buf(), message: e.to_string() })?;
+    Ok(Some(buf))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_paths_are_checked() {
+        assert_eq!(safe_relative_path("a/b.txt"), Some(PathBuf::from("a/b.txt")));
+        assert_eq!(safe_relative_path("./a"), Some(PathBuf::from("a")));
+        assert_eq!(safe_relative_path("../x"), None);
+        assert_eq!(safe_relative_path("a/../../x"), None);
+        assert_eq!(safe_relative_path("/etc/passwd"), None);
+        assert_eq!(safe_relative_path(""), None);
+    }
+}

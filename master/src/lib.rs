@@ -1,0 +1,9 @@
+//! `cosim`: an FMI 2.0 Co-Simulation master.
+//!
+//! - [`import`]: unpack and check `.fmu` archives, load the shared library, call it safely.
+//! - [`system`]: SSP 1.0 system files (`.ssd`, `.ssv`, `.ssp`), connections, parameter links.
+//! - [`algorithm`]: coupling schemes over an abstract [`algorithm::Slave`].
+//! - [`output`]: CSV results, the JSON run record, plots.
+
+pub mod algorithm;
+pub mod import;
