@@ -3,3 +3,6 @@ pub mod platform;
 pub mod riser;
 pub mod system;
 pub mod winch;
+pub mod current;
+pub mod mooring;
+pub mod waves;
