@@ -166,12 +166,17 @@ pub struct Instance<M: Model> {
     states: HashSet<usize>,
     string_buf: Vec<CString>,
     resource_location: String,
+    /// The last warning/error message logged (also kept when the host gave no logger).
+    last_message: std::cell::RefCell<String>,
 }
 
 const SERIAL_MAGIC: &[u8; 8] = b"RCFMUST1";
 
 impl<M: Model> Instance<M> {
     fn log(&self, status: fmi2Status, category: &str, msg: &str) {
+        if status != fmi2OK {
+            *self.last_message.borrow_mut() = msg.to_string();
+        }
         let Some(logger) = self.callbacks.logger else { return };
         let is_debug = status == fmi2OK;
         if is_debug && !self.logging_on {
@@ -383,6 +388,7 @@ pub unsafe fn instantiate<M: Model>(
             states: HashSet::new(),
             string_buf: Vec::new(),
             resource_location: res,
+            last_message: Default::default(),
         });
         inst.log(fmi2OK, "logEvents", "fmi2Instantiate: instance created");
         Box::into_raw(inst) as fmi2Component
@@ -894,6 +900,20 @@ pub fn get_string_status<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2GetStringStatus", |i| i.reject("fmi2GetStringStatus", "fmi2PendingStatus is not used: doStep is synchronous"))
 }
 
+/// The last warning or error message of an instance (a Rust-side convenience for in-process tests
+/// and drivers; hosts get the same text through their logger).
+///
+/// # Safety
+/// `c` must be null or a live instance created by [`instantiate::<M>`].
+pub unsafe fn last_message<M: Model>(c: fmi2Component) -> String {
+    if c.is_null() {
+        return String::new();
+    }
+    // SAFETY: guaranteed by the caller.
+    let inst = unsafe { &*(c as *const Instance<M>) };
+    inst.last_message.borrow().clone()
+}
+
 /// Helper for string constants returned by fmi2GetTypesPlatform / fmi2GetVersion.
 pub fn c_ptr(s: &'static CStr) -> *const c_char {
     s.as_ptr()
@@ -904,7 +924,8 @@ pub fn c_ptr(s: &'static CStr) -> *const c_char {
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        mod __fmi2_exports {
+        /// The exported `fmi2*` symbols (public so in-process tests can call them directly).
+        pub mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use super::*;
             use $crate::abi::*;

@@ -11,6 +11,7 @@ pub mod abi;
 pub mod description;
 pub mod export;
 pub mod package;
+pub mod table;
 pub mod xml;
 
 pub use description::ModelDescription;

@@ -1,1 +1,161 @@
-fn main() { eprintln!("xtask: not yet implemented"); std::process::exit(1) }
+//! `cargo xtask <task>`: the project's build, packaging, demo and test tasks.
+//!
+//! - `fmu`   build the release cdylibs, write `target/fmu/<id>.fmu` and `modelDescription/<id>.xml`
+//! - `test`  `fmu`, every Rust test (release), then the FMPy cross-check in a venv under target/
+//! - `demo`  `fmu`, build the master, run examples/waves-2m.ssd into out/waves-2m/, plot it
+
+use anyhow::{bail, Context, Result};
+use fmi2::description::{Causality, ModelDescription, VarKind};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+mod fmus;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).expect("tools/xtask is two levels below the root").to_path_buf()
+}
+
+fn say(msg: &str) {
+    eprintln!("xtask: {}", msg);
+}
+
+fn run(cmd: &mut Command) -> Result<()> {
+    say(&format!("running {:?}", cmd));
+    let st = cmd.status().with_context(|| format!("cannot start {:?}", cmd))?;
+    if !st.success() {
+        bail!("{:?} failed with {}", cmd, st);
+    }
+    Ok(())
+}
+
+fn cargo() -> Command {
+    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    c.current_dir(root());
+    c
+}
+
+/// HTML documentation of an FMU's variables, packed as documentation/index.html.
+fn documentation(md: &ModelDescription) -> String {
+    let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+    let mut rows = String::new();
+    for v in &md.model_variables {
+        let (ty, unit, start) = match &v.kind {
+            VarKind::Real(a) => ("Real", a.unit.clone().unwrap_or_default(), a.start.map(|x| x.to_string()).unwrap_or_default()),
+            VarKind::Integer(a) => ("Integer", String::new(), a.start.map(|x| x.to_string()).unwrap_or_default()),
+            VarKind::Boolean(a) => ("Boolean", String::new(), a.start.map(|x| x.to_string()).unwrap_or_default()),
+            VarKind::String(a) => ("String", String::new(), a.start.clone().unwrap_or_default()),
+            VarKind::Enumeration(a) => ("Enumeration", String::new(), a.start.map(|x| x.to_string()).unwrap_or_default()),
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&v.name),
+            v.causality,
+            ty,
+            esc(&unit),
+            esc(&start),
+            esc(v.description.as_deref().unwrap_or(""))
+        ));
+    }
+    let id = md.co_simulation.as_ref().map(|c| c.model_identifier.clone()).unwrap_or_default();
+    format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n<h1>{name}</h1>\n<p>{desc}</p>\n\
+<p>FMI 2.0 Co-Simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>. Part of riser-cosim; \
+units are SI. Can get/set and serialize its state; variable communication step sizes are allowed.</p>\n\
+<h2>Use from FMPy</h2>\n<pre>from fmpy import simulate_fmu\nres = simulate_fmu('{id}.fmu', fmi_type='CoSimulation', start_time=-8, stop_time=10, output_interval=1e-3)\n</pre>\n\
+<h2>Variables</h2>\n<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\">\n<tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
+        name = esc(&md.model_name),
+        desc = esc(md.description.as_deref().unwrap_or("")),
+        guid = esc(&md.guid),
+    )
+}
+
+/// Build the release cdylibs and package every FMU.
+fn fmu() -> Result<()> {
+    let mut build = cargo();
+    build.args(["build", "--release"]);
+    for f in fmus::all() {
+        build.args(["-p", f.package]);
+    }
+    run(&mut build)?;
+    let root = root();
+    let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    for f in fmus::all() {
+        let md = (f.description)();
+        let problems = md.check();
+        if !problems.is_empty() {
+            bail!("the modelDescription of {} has problems:\n  {}", f.id, problems.join("\n  "));
+        }
+        let xml = md.to_xml();
+        let committed = root.join("modelDescription").join(format!("{}.xml", f.id));
+        std::fs::create_dir_all(committed.parent().unwrap())?;
+        std::fs::write(&committed, &xml).with_context(|| format!("writing {}", committed.display()))?;
+        let lib = target.join("release").join(format!("lib{}.{}", f.id, fmi2::package::library_extension()));
+        let out = target.join("fmu").join(format!("{}.fmu", f.id));
+        fmi2::package::write_fmu(&out, &xml, &lib, f.id, &documentation(&md), &[])?;
+        say(&format!("wrote {} and {}", out.display(), committed.display()));
+    }
+    Ok(())
+}
+
+fn venv() -> Result<PathBuf> {
+    let root = root();
+    let venv = root.join("target").join("venv");
+    let py = venv.join("bin").join("python");
+    let req = root.join("tests").join("python").join("requirements.txt");
+    let stamp = venv.join(".requirements");
+    let wanted = std::fs::read_to_string(&req).with_context(|| format!("reading {}", req.display()))?;
+    if py.exists() && std::fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) {
+        return Ok(py);
+    }
+    say("creating the Python venv target/venv with the pinned FMPy (tests/python/requirements.txt)");
+    let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+    run(Command::new(&python).args(["-m", "venv"]).arg(&venv))
+        .context("creating the venv failed: install Python 3 with the venv module (Debian: apt-get install python3-venv)")?;
+    run(Command::new(&py).args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"]).arg(&req))?;
+    std::fs::write(&stamp, wanted)?;
+    Ok(py)
+}
+
+fn test() -> Result<()> {
+    fmu()?;
+    run(cargo().args(["build", "--release", "--workspace", "--bins"]))?;
+    run(cargo().args(["test", "--release", "--workspace"]))?;
+    let py = venv()?;
+    let root = root();
+    say("running the FMPy cross-check (tests/python)");
+    run(Command::new(&py)
+        .args(["-m", "pytest", "-q", "-rs", "tests/python"])
+        .current_dir(&root)
+        .env("FMU_DIR", root.join("target").join("fmu"))
+        .env("COSIM_BIN", root.join("target").join("release").join("cosim"))
+        .env("REPO_ROOT", &root))?;
+    say("all tests passed");
+    Ok(())
+}
+
+fn demo() -> Result<()> {
+    fmu()?;
+    run(cargo().args(["build", "--release", "-p", "cosim"]))?;
+    let root = root();
+    let cosim = root.join("target").join("release").join("cosim");
+    let out = root.join("out").join("waves-2m");
+    run(Command::new(&cosim).arg("run").arg(root.join("examples").join("waves-2m.ssd")).arg("--output").arg(&out).current_dir(&root))?;
+    run(Command::new(&cosim).arg("plot").arg(&out).current_dir(&root))?;
+    say(&format!("demo results: {}/results.csv, {}/run.json and the figures {}/*.png", out.display(), out.display(), out.display()));
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let _ = Causality::Input; // the description types are used by the documentation generator
+    match args.first().map(String::as_str) {
+        Some("fmu") => fmu(),
+        Some("test") => test(),
+        Some("demo") => demo(),
+        Some("venv") => venv().map(|p| println!("{}", p.display())),
+        _ => {
+            eprintln!("usage: cargo xtask <fmu|test|demo|venv>\n  fmu   build and package the FMUs into target/fmu/\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  venv  create the Python venv with the pinned FMPy and print its python");
+            std::process::exit(2)
+        }
+    }
+}

@@ -1,0 +1,5 @@
+//! `dat_tensioner`: the hydro-pneumatic Direct Acting Tensioner (DAT) of SPEC.md §2.
+//!
+//! [`model`] is the pure physics (no FFI, no I/O, deterministic).
+pub mod model;
+pub mod fmu;
