@@ -641,10 +641,13 @@ impl Mooring {
                 "platform position x = {x} m, z = {z} m, pitch = {theta} rad must be finite"
             )));
         }
-        let saved: Vec<CatenaryLine> = self.lines.clone();
+        // New tensions go to a stack buffer and are committed only when every line solved; on
+        // an error the warm starts of the lines already solved are put back (n ≤ 64).
+        let mut new_t = [(0.0, 0.0); 64];
         let mut load = MooringLoad3::default();
         let depth = self.params.depth;
-        for i in 0..self.lines.len() {
+        let n = self.lines.len().min(64);
+        for i in 0..n {
             let pf = match self.fairlead_position(i, x, z, theta) {
                 Some(p) => p,
                 None => break,
@@ -656,11 +659,13 @@ impl Mooring {
             let (h, v) = match self.lines[i].solve(x_span, z_span) {
                 Ok(hv) => hv,
                 Err(e) => {
-                    self.lines = saved;
+                    for j in 0..i {
+                        self.lines[j].warm = Some(self.tensions[j]);
+                    }
                     return Err(MooringError::Line { index: i, source: Box::new(e) });
                 }
             };
-            self.tensions[i] = (h, v);
+            new_t[i] = (h, v);
             let (ux, uy) = if x_span > 0.0 { (dx / x_span, dy / x_span) } else { (0.0, 0.0) };
             let f = [h * ux, h * uy, -v];
             let r = [pf[0] - x, pf[1], pf[2] - z];
@@ -671,6 +676,7 @@ impl Mooring {
             load.moment[1] += r[2] * f[0] - r[0] * f[2];
             load.moment[2] += r[0] * f[1] - r[1] * f[0];
         }
+        self.tensions[..n].copy_from_slice(&new_t[..n]);
         Ok(load)
     }
 
@@ -698,5 +704,356 @@ impl Mooring {
     /// Last solved fairlead tensions (H, V) [N] per line (H towards the anchor, V downwards).
     pub fn line_tensions(&self) -> Vec<(f64, f64)> {
         self.tensions.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Spans of an elastic line with fairlead tensions (H, V) by direct quadrature of its shape,
+    /// independent of the closed form: along the unstretched arc length s from the anchor the
+    /// vertical tension is V_a + w·s with V_a = max(V − wL, 0) (a frictionless seabed carries
+    /// the rest: the first L_B = L − V/w lie flat with tension H), and the stretched element
+    /// (1 + T/EA)·ds has direction (H, V(s))/T, so dx/ds = H/T + H/EA, dz/ds = V(s)/T + V(s)/EA.
+    /// Composite Simpson with `n` steps on the suspended part (error ∝ n⁻⁴, < 10⁻¹² relative
+    /// for n = 4000 and these smooth integrands).
+    fn spans_by_quadrature(p: &LineProps, h: f64, v: f64, n: usize) -> (f64, f64) {
+        let (l, w, ea) = (p.length, p.w, p.ea);
+        let (s0, va) = if v >= w * l { (0.0, v - w * l) } else { (l - v / w, 0.0) };
+        let mut x = s0 * (1.0 + h / ea);
+        let mut z = 0.0;
+        let ds = (l - s0) / n as f64;
+        for i in 0..=n {
+            let s = i as f64 * ds;
+            let vs = va + w * s;
+            let t = h.hypot(vs);
+            let c = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            x += c * ds / 3.0 * (h / t + h / ea);
+            z += c * ds / 3.0 * (vs / t + vs / ea);
+        }
+        (x, z)
+    }
+
+    /// The textbook closed forms (MAP++ / MoorPy with zero seabed friction), written directly
+    /// with asinh and square roots.
+    fn spans_textbook(p: &LineProps, h: f64, v: f64) -> (f64, f64) {
+        let (l, w, ea) = (p.length, p.w, p.ea);
+        if v >= w * l {
+            let vb = v - w * l;
+            let x = h / w * ((v / h).asinh() - (vb / h).asinh()) + h * l / ea;
+            let z = h / w * ((1.0 + (v / h).powi(2)).sqrt() - (1.0 + (vb / h).powi(2)).sqrt())
+                + (v * l - 0.5 * w * l * l) / ea;
+            (x, z)
+        } else {
+            let x = l - v / w + h / w * (v / h).asinh() + h * l / ea;
+            let z = h / w * ((1.0 + (v / h).powi(2)).sqrt() - 1.0) + v * v / (2.0 * ea * w);
+            (x, z)
+        }
+    }
+
+    fn chain() -> LineProps {
+        let p = MooringParams::default();
+        LineProps { length: p.length, w: p.submerged_weight(), ea: p.ea }
+    }
+
+    /// Fully suspended line (a soft line, EA = 10⁷ N, so that stretch matters: 1–2 %): spans
+    /// are generated from chosen (H0, V0) with V0 > wL by the independent shape quadrature; the
+    /// solver recovers (H0, V0), and the textbook closed form at the solution reproduces the
+    /// spans. Solver tolerance 10⁻¹⁰·L on the spans; quadrature and rounding ≈ 10⁻¹²; hence
+    /// 10⁻⁹·L on spans and 10⁻⁷ relative on the tensions (the inverse map's condition number
+    /// here is below 10²).
+    #[test]
+    fn suspended_line_matches_elastic_catenary() {
+        let p = LineProps { length: 100.0, w: 800.0, ea: 1e7 };
+        for &(h0, v0) in &[(1e5, 1.2e5), (2e4, 9e4), (1.5e5, 8.1e4), (5e3, 1.5e5)] {
+            assert!(v0 > p.w * p.length);
+            let (x, z) = spans_by_quadrature(&p, h0, v0, 4000);
+            let mut line = CatenaryLine::new(p.clone());
+            let (h, v) = line.solve(x, z).unwrap();
+            assert!((h / h0 - 1.0).abs() < 1e-7 && (v / v0 - 1.0).abs() < 1e-7, "({h0}, {v0}) → ({h}, {v})");
+            let (xt, zt) = spans_textbook(&p, h, v);
+            for (a, b, what) in [(xt, x, "X textbook"), (zt, z, "Z textbook")] {
+                assert!((a - b).abs() < 1e-9 * p.length, "({x}, {z}) {what}: {a} vs {b}");
+            }
+        }
+    }
+
+    /// Seabed contact (the reference chain at rest: X = 395 m, Z = 92 m): the same two
+    /// independent checks, and the suspended length V/w is shorter than L.
+    #[test]
+    fn contact_line_matches_elastic_catenary() {
+        let p = chain();
+        for &(x, z) in &[(395.0, 92.0), (380.0, 92.0), (410.0, 100.0), (400.0, 60.0)] {
+            let mut line = CatenaryLine::new(p.clone());
+            let (h, v) = line.solve(x, z).unwrap();
+            assert!(v < p.w * p.length, "({x}, {z}) should touch the seabed");
+            let (xt, zt) = spans_textbook(&p, h, v);
+            let (xq, zq) = spans_by_quadrature(&p, h, v, 4000);
+            for (a, b, what) in [(xt, x, "X textbook"), (zt, z, "Z textbook"), (xq, x, "X quadrature"), (zq, z, "Z quadrature")] {
+                assert!((a - b).abs() < 1e-9 * p.length, "({x}, {z}) {what}: {a} vs {b}");
+            }
+        }
+    }
+
+    /// Inextensible limit (EA = 10¹⁶ N, stretch T/EA ≈ 10⁻¹¹): a catenary y = a·cosh(ξ/a)
+    /// between ξ1 (anchor) and ξ2 (fairlead) has X = ξ2 − ξ1, Z = a(cosh(ξ2/a) − cosh(ξ1/a)),
+    /// L = a(sinh(ξ2/a) − sinh(ξ1/a)), H = w·a, V = w·a·sinh(ξ2/a) (suspended, ξ1 ≥ 0), and with
+    /// seabed contact (vertex at the touchdown point, suspended length s) X = L − s + a·asinh(s/a),
+    /// Z = √(a² + s²) − a, V = w·s. The solver recovers H and V to 10⁻⁸ (the elastic correction
+    /// ≈ 10⁻¹¹ and the span tolerance 10⁻¹⁰·L amplified by the condition of the inverse map).
+    #[test]
+    fn inextensible_limit() {
+        let w = 500.0;
+        // suspended: a = 40 m, ξ1 = 10 m, ξ2 = 70 m
+        let (a, x1, x2): (f64, f64, f64) = (40.0, 10.0, 70.0);
+        let l = a * ((x2 / a).sinh() - (x1 / a).sinh());
+        let p = LineProps { length: l, w, ea: 1e16 };
+        let (x, z) = (x2 - x1, a * ((x2 / a).cosh() - (x1 / a).cosh()));
+        let (h, v) = CatenaryLine::new(p.clone()).solve(x, z).unwrap();
+        assert!((h / (w * a) - 1.0).abs() < 1e-8, "H {h} vs {}", w * a);
+        assert!((v / (w * a * (x2 / a).sinh()) - 1.0).abs() < 1e-8);
+        // contact: L = 300 m, a = 50 m, s = 120 m
+        let (l, a, s): (f64, f64, f64) = (300.0, 50.0, 120.0);
+        let p = LineProps { length: l, w, ea: 1e16 };
+        let (x, z) = (l - s + a * (s / a).asinh(), (a * a + s * s).sqrt() - a);
+        let (h, v) = CatenaryLine::new(p).solve(x, z).unwrap();
+        assert!((h / (w * a) - 1.0).abs() < 1e-8, "H {h} vs {}", w * a);
+        assert!((v / (w * s) - 1.0).abs() < 1e-8, "V {v} vs {}", w * s);
+    }
+
+    /// Hanging limits. Slack: a line hanging straight down from the fairlead with the surplus on
+    /// the seabed has H = 0 and V = w·s with s + w·s²/(2EA) = Z (self-weight stretch), for any
+    /// X ≤ L − s. Taut vertical (X = 0, Z > L): V = EA·(Z − L)/L + wL/2. Nearly vertical taut
+    /// (X = 10⁻⁴·L, tension ≥ 0.8·V along the whole line so it is a taut string): V changes by
+    /// O((X/L)²) = 10⁻⁸ relative, so V agrees to 10⁻⁶.
+    #[test]
+    fn hanging_limits() {
+        let p = LineProps { length: 200.0, w: 1000.0, ea: 1e8 };
+        let z = 80.0;
+        let s = (-1.0 + (1.0 + 2.0 * p.w * z / p.ea).sqrt()) * p.ea / p.w;
+        for &x in &[0.0, 50.0, p.length - s - 1e-6] {
+            let (h, v) = CatenaryLine::new(p.clone()).solve(x, z).unwrap();
+            assert_eq!(h, 0.0);
+            assert!((v / (p.w * s) - 1.0).abs() < 1e-12, "X = {x}: V = {v} vs {}", p.w * s);
+        }
+        // just beyond the slack limit H becomes small and positive, V continuous
+        let (h, v) = CatenaryLine::new(p.clone()).solve(p.length - s + 0.01, z).unwrap();
+        assert!(h > 0.0 && h < 0.01 * p.w * s, "H = {h}");
+        assert!((v / (p.w * s) - 1.0).abs() < 1e-2);
+        // taut vertical
+        let zt = p.length * 1.01;
+        let vt = p.ea * (zt - p.length) / p.length + 0.5 * p.w * p.length;
+        let (h, v) = CatenaryLine::new(p.clone()).solve(0.0, zt).unwrap();
+        assert_eq!(h, 0.0);
+        assert!((v / vt - 1.0).abs() < 1e-12);
+        let (h, v) = CatenaryLine::new(p.clone()).solve(1e-4 * p.length, zt).unwrap();
+        assert!(h > 0.0 && (v / vt - 1.0).abs() < 1e-6, "H = {h}, V = {v} vs {vt}");
+    }
+
+    /// The tension map is conservative: (H, V) = ∇E(X, Z) for the line's energy, so
+    /// ∂H/∂Z = ∂V/∂X (central differences, step 1 mm: truncation ≈ (δ/ℓ)² with ℓ ≈ 10 m the
+    /// catenary scale, hence 10⁻⁴ relative to the larger of the two). The analytic flexibility
+    /// matrix is symmetric by construction; this checks the solved map.
+    #[test]
+    fn tension_map_is_conservative() {
+        let p = chain();
+        let mut line = CatenaryLine::new(p);
+        let d = 1e-3;
+        for &(x, z) in &[(395.0, 92.0), (410.0, 90.0), (380.0, 95.0)] {
+            let (_, v_xp) = line.solve(x + d, z).unwrap();
+            let (_, v_xm) = line.solve(x - d, z).unwrap();
+            let (h_zp, _) = line.solve(x, z + d).unwrap();
+            let (h_zm, _) = line.solve(x, z - d).unwrap();
+            let dv_dx = (v_xp - v_xm) / (2.0 * d);
+            let dh_dz = (h_zp - h_zm) / (2.0 * d);
+            assert!((dv_dx - dh_dz).abs() < 1e-4 * dv_dx.abs().max(dh_dz.abs()), "{dv_dx} vs {dh_dz}");
+            // positive horizontal stiffness
+            let (h_xp, _) = line.solve(x + d, z).unwrap();
+            let (h_xm, _) = line.solve(x - d, z).unwrap();
+            assert!(h_xp > h_xm);
+        }
+    }
+
+    /// Warm start: over a sequence of spans changing by up to 5 cm per call (a platform at
+    /// 1 m/s with a 50 ms step, far more than the riser step), Newton needs at most 3 Jacobian
+    /// solves per call and never the fallback; cold solves agree with the warm ones to the
+    /// tolerance.
+    #[test]
+    fn warm_start_converges_fast() {
+        let p = chain();
+        let mut warm = CatenaryLine::new(p.clone());
+        warm.solve(395.0, 92.0).unwrap();
+        let mut worst = 0;
+        for i in 0..2000 {
+            let t = i as f64 * 0.05;
+            let x = 395.0 + 10.0 * (0.3 * t).sin();
+            let z = 92.0 + 1.0 * (0.63 * t).sin();
+            let (h, v) = warm.solve(x, z).unwrap();
+            assert!(!warm.last_used_fallback());
+            worst = worst.max(warm.last_iterations());
+            if i % 97 == 0 {
+                let (hc, vc) = CatenaryLine::new(p.clone()).solve(x, z).unwrap();
+                assert!((h - hc).abs() < 1e-6 * h && (v - vc).abs() < 1e-6 * v);
+            }
+        }
+        assert!(worst <= 3, "worst Newton iteration count {worst}");
+    }
+
+    /// The bracketing fallback finds the same solution as Newton (it is the safety net when
+    /// Newton fails), both for suspended and contact lines.
+    #[test]
+    fn fallback_agrees_with_newton() {
+        for (p, x, z) in [(chain(), 395.0, 92.0), (LineProps { length: 100.0, w: 800.0, ea: 1e7 }, 60.0, 75.0)] {
+            let line = CatenaryLine::new(p.clone());
+            let (hb, vb) = line.bracket(x, z).unwrap();
+            let (h, v) = CatenaryLine::new(p).solve(x, z).unwrap();
+            assert!((hb - h).abs() < 1e-6 * h && (vb - v).abs() < 1e-6 * v, "{hb} {vb} vs {h} {v}");
+        }
+    }
+
+    /// Over-stretched (chord beyond L·(1 + MAX_STRAIN)) and invalid input are errors, not
+    /// panics, and leave the warm start alone.
+    #[test]
+    fn errors_not_panics() {
+        let p = chain();
+        let mut line = CatenaryLine::new(p.clone());
+        let ok = line.solve(395.0, 92.0).unwrap();
+        assert!(matches!(line.solve(500.0, 92.0), Err(MooringError::OverStretched { .. })));
+        assert_eq!(line.last_solution(), Some(ok));
+        // taut but within the chord limit: the needed tension exceeds MAX_STRAIN·EA
+        let soft = LineProps { length: 100.0, w: 100.0, ea: 1e5 };
+        let r = CatenaryLine::new(soft).solve(0.0, 100.0 * (1.0 + 0.5 * MAX_STRAIN) + 9.0);
+        assert!(r.is_err(), "{r:?}");
+        for (x, z) in [(f64::NAN, 92.0), (-1.0, 92.0), (395.0, 0.0), (395.0, -3.0), (f64::INFINITY, 1.0)] {
+            assert!(matches!(line.solve(x, z), Err(MooringError::InvalidParameter(_))), "({x}, {z})");
+        }
+        for bad in [LineProps { length: 0.0, ..p.clone() }, LineProps { w: -1.0, ..p.clone() }, LineProps { ea: f64::NAN, ..p.clone() }] {
+            assert!(CatenaryLine::new(bad).solve(395.0, 92.0).is_err());
+        }
+        assert_eq!(line.last_solution(), Some(ok));
+        let msg = format!("{}", line.solve(500.0, 92.0).unwrap_err());
+        assert!(msg.contains("over-stretched"), "{msg}");
+    }
+
+    /// At rest the three-line spread is symmetric: fx = 0 and my = 0 to rounding (relative to
+    /// the line's H), fz = −3·V, every line carries the tensions of one line at X = R_a − R_f,
+    /// Z = h + z_f, and the out-of-plane fy, mx, mz vanish also when displaced in x, z and θ.
+    #[test]
+    fn spread_symmetry() {
+        let p = MooringParams::default();
+        let mut m = Mooring::new(p.clone()).unwrap();
+        let (fx, fz, my) = m.forces(0.0, 0.0, 0.0).unwrap();
+        let (h, v) = CatenaryLine::new(chain()).solve(p.anchor_radius - p.fairlead_radius, p.depth + p.fairlead_z).unwrap();
+        assert!(fx.abs() < 1e-9 * h, "fx = {fx}");
+        assert!(my.abs() < 1e-9 * h * p.fairlead_radius, "my = {my}");
+        assert!((fz + 3.0 * v).abs() < 1e-9 * v);
+        for &(hi, vi) in &m.line_tensions() {
+            assert!((hi - h).abs() < 1e-9 * h && (vi - v).abs() < 1e-9 * v);
+        }
+        for &(x, z, th) in &[(10.0, 0.0, 0.0), (-7.0, 1.5, 0.03), (3.0, -2.0, -0.05)] {
+            let l = m.loads_3d(x, z, th).unwrap();
+            let scale = h * p.anchor_radius;
+            assert!(l.force[1].abs() < 1e-9 * h, "fy = {}", l.force[1]);
+            assert!(l.moment[0].abs() < 1e-9 * scale && l.moment[2].abs() < 1e-9 * scale, "{l:?}");
+        }
+    }
+
+    /// Restoring: surge +x gives fx < 0 (and −x gives fx > 0) and heave up pulls harder down.
+    /// The quasi-static spread is conservative, so its stiffness matrix K = −∂(fx, fz, my)/
+    /// ∂(x, z, θ) is symmetric; this holds only if my is the generalised force conjugate to θ,
+    /// which checks the moment's sign convention and lever arms. Central differences (δx = δz =
+    /// 1 cm, δθ = 10⁻⁴): truncation ≈ (δ/ℓ)² ≈ 10⁻⁶ of the entries, so 10⁻³ relative to the
+    /// row-column scale √(K_ii·K_jj).
+    #[test]
+    fn spread_restoring_and_symmetric_stiffness() {
+        let mut m = Mooring::new(MooringParams::default()).unwrap();
+        let (fx_p, _, _) = m.forces(5.0, 0.0, 0.0).unwrap();
+        let (fx_m, _, _) = m.forces(-5.0, 0.0, 0.0).unwrap();
+        assert!(fx_p < 0.0 && fx_m > 0.0, "{fx_p} {fx_m}");
+        let (_, fz0, _) = m.forces(0.0, 0.0, 0.0).unwrap();
+        let (_, fz_up, _) = m.forces(0.0, 1.0, 0.0).unwrap();
+        assert!(fz_up < fz0);
+        for &q0 in &[[0.0, 0.0, 0.0], [8.0, 0.5, 0.02]] {
+            let steps = [1e-2, 1e-2, 1e-4];
+            let mut k = [[0.0; 3]; 3];
+            for j in 0..3 {
+                let mut qp = q0;
+                let mut qm = q0;
+                qp[j] += steps[j];
+                qm[j] -= steps[j];
+                let fp = m.forces(qp[0], qp[1], qp[2]).unwrap();
+                let fm = m.forces(qm[0], qm[1], qm[2]).unwrap();
+                let (fp, fm) = ([fp.0, fp.1, fp.2], [fm.0, fm.1, fm.2]);
+                for i in 0..3 {
+                    k[i][j] = -(fp[i] - fm[i]) / (2.0 * steps[j]);
+                }
+            }
+            for i in 0..3 {
+                assert!(k[i][i] > 0.0, "K[{i}][{i}] = {} at {q0:?}", k[i][i]);
+                for j in 0..i {
+                    let scale = (k[i][i] * k[j][j]).sqrt();
+                    assert!((k[i][j] - k[j][i]).abs() < 1e-3 * scale, "K[{i}][{j}] = {} vs K[{j}][{i}] = {} at {q0:?}", k[i][j], k[j][i]);
+                }
+            }
+        }
+    }
+
+    /// SPEC.md §5 quotes ≈ 60 kN horizontal and ≈ 140 kN vertical per line at rest for the
+    /// reference chain; "≈" with two significant figures is read as ±5 %.
+    #[test]
+    fn reference_tensions_as_in_spec() {
+        let m = Mooring::new(MooringParams::default()).unwrap();
+        for &(h, v) in &m.line_tensions() {
+            assert!((h / 60e3 - 1.0).abs() < 0.05, "H = {h}");
+            assert!((v / 140e3 - 1.0).abs() < 0.05, "V = {v}");
+        }
+    }
+
+    /// A failing line is reported with its index, the spread's state is left unchanged, and bad
+    /// parameters are rejected by `new`.
+    #[test]
+    fn spread_errors() {
+        let mut m = Mooring::new(MooringParams::default()).unwrap();
+        let before = m.line_tensions();
+        let e = m.forces(-100.0, 0.0, 0.0).unwrap_err();
+        assert!(matches!(e, MooringError::Line { index: 0, .. }), "{e:?}");
+        assert_eq!(m.line_tensions(), before);
+        assert!(m.forces(f64::NAN, 0.0, 0.0).is_err());
+        let bad = |f: fn(&mut MooringParams)| {
+            let mut p = MooringParams::default();
+            f(&mut p);
+            Mooring::new(p).is_err()
+        };
+        assert!(bad(|p| p.n_lines = 0));
+        assert!(bad(|p| p.steel_density = 1000.0));
+        assert!(bad(|p| p.fairlead_z = -150.0));
+        assert!(bad(|p| p.length = 300.0)); // shorter than the rest chord ≈ 406 m
+        assert!(bad(|p| p.ea = -1.0));
+    }
+
+    /// Speed of `Mooring::forces` along a smooth platform motion, one call per 1 ms step (run
+    /// with `cargo test -p fmu-riser --release -- --ignored --nocapture bench_mooring`).
+    #[test]
+    #[ignore]
+    fn bench_mooring() {
+        use std::time::Instant;
+        let mut m = Mooring::new(MooringParams::default()).unwrap();
+        let n = 200_000;
+        let mut iters = 0u64;
+        let t0 = Instant::now();
+        let mut acc = 0.0;
+        for i in 0..n {
+            let t = i as f64 * 1e-3;
+            let (fx, fz, my) = m.forces(3.0 * (0.628 * t).sin(), 0.8 * (0.628 * t).cos(), 0.02 * (0.628 * t).sin()).unwrap();
+            acc += fx + fz + my;
+            iters += m.lines().iter().map(|l| l.last_iterations() as u64).sum::<u64>();
+        }
+        let dt = t0.elapsed().as_secs_f64();
+        println!(
+            "mooring: {:.0} ns per forces() call, {:.2} Newton iterations per line solve ({n} calls, checksum {acc:e})",
+            dt / n as f64 * 1e9,
+            iters as f64 / (3 * n) as f64
+        );
     }
 }
