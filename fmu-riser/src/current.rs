@@ -1,6 +1,9 @@
 //! Steady current profile (SPEC.md §3 "Current"): piecewise linear in z, constant beyond the
 //! first and last points. Conventions: z up, z = 0 at MWL; u along +x.
 
+// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -37,13 +40,19 @@ impl Current {
 
     /// `surface_speed` at z = 0 falling linearly to 0 at the seabed z = −depth (the paper's case).
     pub fn linear(surface_speed: f64, depth: f64) -> Self {
-        Current { points: vec![(-depth, 0.0), (0.0, surface_speed)] }
+        Current {
+            points: vec![(-depth, 0.0), (0.0, surface_speed)],
+        }
     }
 
     /// Builds a profile from points in any order: sorts them by z and checks that every value is
     /// finite and that no two points share a z.
     pub fn from_points(mut points: Vec<(f64, f64)>) -> Result<Self, CurrentError> {
-        if let Some((i, p)) = points.iter().enumerate().find(|(_, p)| !(p.0.is_finite() && p.1.is_finite())) {
+        if let Some((i, p)) = points
+            .iter()
+            .enumerate()
+            .find(|(_, p)| !(p.0.is_finite() && p.1.is_finite()))
+        {
             return Err(CurrentError::InvalidProfile(format!("point {i} = {p:?} is not finite")));
         }
         points.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -155,7 +164,9 @@ mod tests {
         let n = Current::none();
         assert!(n.is_none());
         assert_eq!(n.velocity(-10.0), 0.0);
-        let u = Current { points: vec![(-5.0, 0.4)] };
+        let u = Current {
+            points: vec![(-5.0, 0.4)],
+        };
         assert_eq!(u.velocity(-90.0), 0.4);
         assert_eq!(u.velocity(2.0), 0.4);
     }

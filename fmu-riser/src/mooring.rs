@@ -27,6 +27,9 @@
 //!
 //! See [`Mooring::forces`] for the geometry and the sign conventions.
 
+// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::fmt;
@@ -70,7 +73,12 @@ impl fmt::Display for MooringError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             MooringError::InvalidParameter(s) => write!(f, "invalid mooring parameter: {s}"),
-            MooringError::OverStretched { x_span, z_span, length, strain } => write!(
+            MooringError::OverStretched {
+                x_span,
+                z_span,
+                length,
+                strain,
+            } => write!(
                 f,
                 "mooring line over-stretched: spans X = {x_span:.3} m, Z = {z_span:.3} m need a strain of \
                  {:.2} % of the {length} m line (limit {:.0} %); the platform offset is too large or the \
@@ -108,7 +116,9 @@ impl LineProps {
     /// Checks that all three are finite and positive.
     pub fn validate(&self) -> Result<(), MooringError> {
         let bad = |name: &str, v: f64| {
-            Err(MooringError::InvalidParameter(format!("line {name} = {v} must be finite and > 0")))
+            Err(MooringError::InvalidParameter(format!(
+                "line {name} = {v} must be finite and > 0"
+            )))
         };
         if !(self.length.is_finite() && self.length > 0.0) {
             return bad("length", self.length);
@@ -200,7 +210,12 @@ pub struct CatenaryLine {
 impl CatenaryLine {
     /// A line without a warm start.
     pub fn new(props: LineProps) -> Self {
-        CatenaryLine { props, warm: None, iterations: 0, used_fallback: false }
+        CatenaryLine {
+            props,
+            warm: None,
+            iterations: 0,
+            used_fallback: false,
+        }
     }
 
     /// Newton iterations (Jacobian solves) of the last solve (0 for a closed-form case or when the
@@ -427,7 +442,11 @@ impl CatenaryLine {
                         });
                     }
                 }
-                None => return Err(MooringError::NoSolution(format!("no V bracket for X = {x} m, Z = {z} m"))),
+                None => {
+                    return Err(MooringError::NoSolution(format!(
+                        "no V bracket for X = {x} m, Z = {z} m"
+                    )))
+                }
             }
         }
         for _ in 0..200 {
@@ -438,7 +457,11 @@ impl CatenaryLine {
             match g(mid) {
                 Some(gm) if gm < 0.0 => lo = mid,
                 Some(_) => hi = mid,
-                None => return Err(MooringError::NoSolution(format!("no V bracket for X = {x} m, Z = {z} m"))),
+                None => {
+                    return Err(MooringError::NoSolution(format!(
+                        "no V bracket for X = {x} m, Z = {z} m"
+                    )))
+                }
             }
         }
         let h = 0.5 * (lo + hi);
@@ -539,7 +562,12 @@ impl MooringParams {
                 return err(format!("mooring {name} = {v} must be finite and > 0"));
             }
         }
-        for (name, v) in [("azimuth0", self.azimuth0), ("fairlead_radius", self.fairlead_radius), ("fairlead_z", self.fairlead_z), ("rho", self.rho)] {
+        for (name, v) in [
+            ("azimuth0", self.azimuth0),
+            ("fairlead_radius", self.fairlead_radius),
+            ("fairlead_z", self.fairlead_z),
+            ("rho", self.rho),
+        ] {
             if !v.is_finite() {
                 return err(format!("mooring {name} = {v} must be finite"));
             }
@@ -589,7 +617,11 @@ impl Mooring {
     /// lines. Fails for invalid parameters or when the rest configuration has no solution.
     pub fn new(p: MooringParams) -> Result<Self, MooringError> {
         p.validate()?;
-        let props = LineProps { length: p.length, w: p.submerged_weight(), ea: p.ea };
+        let props = LineProps {
+            length: p.length,
+            w: p.submerged_weight(),
+            ea: p.ea,
+        };
         props.validate()?;
         let n = p.n_lines;
         let mut fairleads = Vec::with_capacity(n);
@@ -647,6 +679,7 @@ impl Mooring {
         let mut load = MooringLoad3::default();
         let depth = self.params.depth;
         let n = self.lines.len().min(64);
+        #[allow(clippy::needless_range_loop)] // i indexes lines, anchors, fairleads and buffers
         for i in 0..n {
             let pf = match self.fairlead_position(i, x, z, theta) {
                 Some(p) => p,
@@ -662,11 +695,18 @@ impl Mooring {
                     for j in 0..i {
                         self.lines[j].warm = Some(self.tensions[j]);
                     }
-                    return Err(MooringError::Line { index: i, source: Box::new(e) });
+                    return Err(MooringError::Line {
+                        index: i,
+                        source: Box::new(e),
+                    });
                 }
             };
             new_t[i] = (h, v);
-            let (ux, uy) = if x_span > 0.0 { (dx / x_span, dy / x_span) } else { (0.0, 0.0) };
+            let (ux, uy) = if x_span > 0.0 {
+                (dx / x_span, dy / x_span)
+            } else {
+                (0.0, 0.0)
+            };
             let f = [h * ux, h * uy, -v];
             let r = [pf[0] - x, pf[1], pf[2] - z];
             load.force[0] += f[0];
@@ -728,7 +768,13 @@ mod tests {
             let s = i as f64 * ds;
             let vs = va + w * s;
             let t = h.hypot(vs);
-            let c = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let c = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             x += c * ds / 3.0 * (h / t + h / ea);
             z += c * ds / 3.0 * (vs / t + vs / ea);
         }
@@ -754,7 +800,11 @@ mod tests {
 
     fn chain() -> LineProps {
         let p = MooringParams::default();
-        LineProps { length: p.length, w: p.submerged_weight(), ea: p.ea }
+        LineProps {
+            length: p.length,
+            w: p.submerged_weight(),
+            ea: p.ea,
+        }
     }
 
     /// Fully suspended line (a soft line, EA = 10⁷ N, so that stretch matters: 1–2 %): spans
@@ -765,13 +815,20 @@ mod tests {
     /// here is below 10²).
     #[test]
     fn suspended_line_matches_elastic_catenary() {
-        let p = LineProps { length: 100.0, w: 800.0, ea: 1e7 };
+        let p = LineProps {
+            length: 100.0,
+            w: 800.0,
+            ea: 1e7,
+        };
         for &(h0, v0) in &[(1e5, 1.2e5), (2e4, 9e4), (1.5e5, 8.1e4), (5e3, 1.5e5)] {
             assert!(v0 > p.w * p.length);
             let (x, z) = spans_by_quadrature(&p, h0, v0, 4000);
             let mut line = CatenaryLine::new(p.clone());
             let (h, v) = line.solve(x, z).unwrap();
-            assert!((h / h0 - 1.0).abs() < 1e-7 && (v / v0 - 1.0).abs() < 1e-7, "({h0}, {v0}) → ({h}, {v})");
+            assert!(
+                (h / h0 - 1.0).abs() < 1e-7 && (v / v0 - 1.0).abs() < 1e-7,
+                "({h0}, {v0}) → ({h}, {v})"
+            );
             let (xt, zt) = spans_textbook(&p, h, v);
             for (a, b, what) in [(xt, x, "X textbook"), (zt, z, "Z textbook")] {
                 assert!((a - b).abs() < 1e-9 * p.length, "({x}, {z}) {what}: {a} vs {b}");
@@ -790,7 +847,12 @@ mod tests {
             assert!(v < p.w * p.length, "({x}, {z}) should touch the seabed");
             let (xt, zt) = spans_textbook(&p, h, v);
             let (xq, zq) = spans_by_quadrature(&p, h, v, 4000);
-            for (a, b, what) in [(xt, x, "X textbook"), (zt, z, "Z textbook"), (xq, x, "X quadrature"), (zq, z, "Z quadrature")] {
+            for (a, b, what) in [
+                (xt, x, "X textbook"),
+                (zt, z, "Z textbook"),
+                (xq, x, "X quadrature"),
+                (zq, z, "Z quadrature"),
+            ] {
                 assert!((a - b).abs() < 1e-9 * p.length, "({x}, {z}) {what}: {a} vs {b}");
             }
         }
@@ -829,7 +891,11 @@ mod tests {
     /// O((X/L)²) = 10⁻⁸ relative, so V agrees to 10⁻⁶.
     #[test]
     fn hanging_limits() {
-        let p = LineProps { length: 200.0, w: 1000.0, ea: 1e8 };
+        let p = LineProps {
+            length: 200.0,
+            w: 1000.0,
+            ea: 1e8,
+        };
         let z = 80.0;
         let s = (-1.0 + (1.0 + 2.0 * p.w * z / p.ea).sqrt()) * p.ea / p.w;
         for &x in &[0.0, 50.0, p.length - s - 1e-6] {
@@ -867,7 +933,10 @@ mod tests {
             let (h_zm, _) = line.solve(x, z - d).unwrap();
             let dv_dx = (v_xp - v_xm) / (2.0 * d);
             let dh_dz = (h_zp - h_zm) / (2.0 * d);
-            assert!((dv_dx - dh_dz).abs() < 1e-4 * dv_dx.abs().max(dh_dz.abs()), "{dv_dx} vs {dh_dz}");
+            assert!(
+                (dv_dx - dh_dz).abs() < 1e-4 * dv_dx.abs().max(dh_dz.abs()),
+                "{dv_dx} vs {dh_dz}"
+            );
             // positive horizontal stiffness
             let (h_xp, _) = line.solve(x + d, z).unwrap();
             let (h_xm, _) = line.solve(x - d, z).unwrap();
@@ -904,11 +973,25 @@ mod tests {
     /// Newton fails), both for suspended and contact lines.
     #[test]
     fn fallback_agrees_with_newton() {
-        for (p, x, z) in [(chain(), 395.0, 92.0), (LineProps { length: 100.0, w: 800.0, ea: 1e7 }, 60.0, 75.0)] {
+        for (p, x, z) in [
+            (chain(), 395.0, 92.0),
+            (
+                LineProps {
+                    length: 100.0,
+                    w: 800.0,
+                    ea: 1e7,
+                },
+                60.0,
+                75.0,
+            ),
+        ] {
             let line = CatenaryLine::new(p.clone());
             let (hb, vb) = line.bracket(x, z).unwrap();
             let (h, v) = CatenaryLine::new(p).solve(x, z).unwrap();
-            assert!((hb - h).abs() < 1e-6 * h && (vb - v).abs() < 1e-6 * v, "{hb} {vb} vs {h} {v}");
+            assert!(
+                (hb - h).abs() < 1e-6 * h && (vb - v).abs() < 1e-6 * v,
+                "{hb} {vb} vs {h} {v}"
+            );
         }
     }
 
@@ -919,16 +1002,42 @@ mod tests {
         let p = chain();
         let mut line = CatenaryLine::new(p.clone());
         let ok = line.solve(395.0, 92.0).unwrap();
-        assert!(matches!(line.solve(500.0, 92.0), Err(MooringError::OverStretched { .. })));
+        assert!(matches!(
+            line.solve(500.0, 92.0),
+            Err(MooringError::OverStretched { .. })
+        ));
         assert_eq!(line.last_solution(), Some(ok));
         // taut but within the chord limit: the needed tension exceeds MAX_STRAIN·EA
-        let soft = LineProps { length: 100.0, w: 100.0, ea: 1e5 };
+        let soft = LineProps {
+            length: 100.0,
+            w: 100.0,
+            ea: 1e5,
+        };
         let r = CatenaryLine::new(soft).solve(0.0, 100.0 * (1.0 + 0.5 * MAX_STRAIN) + 9.0);
         assert!(r.is_err(), "{r:?}");
-        for (x, z) in [(f64::NAN, 92.0), (-1.0, 92.0), (395.0, 0.0), (395.0, -3.0), (f64::INFINITY, 1.0)] {
-            assert!(matches!(line.solve(x, z), Err(MooringError::InvalidParameter(_))), "({x}, {z})");
+        for (x, z) in [
+            (f64::NAN, 92.0),
+            (-1.0, 92.0),
+            (395.0, 0.0),
+            (395.0, -3.0),
+            (f64::INFINITY, 1.0),
+        ] {
+            assert!(
+                matches!(line.solve(x, z), Err(MooringError::InvalidParameter(_))),
+                "({x}, {z})"
+            );
         }
-        for bad in [LineProps { length: 0.0, ..p.clone() }, LineProps { w: -1.0, ..p.clone() }, LineProps { ea: f64::NAN, ..p.clone() }] {
+        for bad in [
+            LineProps {
+                length: 0.0,
+                ..p.clone()
+            },
+            LineProps { w: -1.0, ..p.clone() },
+            LineProps {
+                ea: f64::NAN,
+                ..p.clone()
+            },
+        ] {
             assert!(CatenaryLine::new(bad).solve(395.0, 92.0).is_err());
         }
         assert_eq!(line.last_solution(), Some(ok));
@@ -944,7 +1053,9 @@ mod tests {
         let p = MooringParams::default();
         let mut m = Mooring::new(p.clone()).unwrap();
         let (fx, fz, my) = m.forces(0.0, 0.0, 0.0).unwrap();
-        let (h, v) = CatenaryLine::new(chain()).solve(p.anchor_radius - p.fairlead_radius, p.depth + p.fairlead_z).unwrap();
+        let (h, v) = CatenaryLine::new(chain())
+            .solve(p.anchor_radius - p.fairlead_radius, p.depth + p.fairlead_z)
+            .unwrap();
         assert!(fx.abs() < 1e-9 * h, "fx = {fx}");
         assert!(my.abs() < 1e-9 * h * p.fairlead_radius, "my = {my}");
         assert!((fz + 3.0 * v).abs() < 1e-9 * v);
@@ -955,7 +1066,10 @@ mod tests {
             let l = m.loads_3d(x, z, th).unwrap();
             let scale = h * p.anchor_radius;
             assert!(l.force[1].abs() < 1e-9 * h, "fy = {}", l.force[1]);
-            assert!(l.moment[0].abs() < 1e-9 * scale && l.moment[2].abs() < 1e-9 * scale, "{l:?}");
+            assert!(
+                l.moment[0].abs() < 1e-9 * scale && l.moment[2].abs() < 1e-9 * scale,
+                "{l:?}"
+            );
         }
     }
 
@@ -993,7 +1107,12 @@ mod tests {
                 assert!(k[i][i] > 0.0, "K[{i}][{i}] = {} at {q0:?}", k[i][i]);
                 for j in 0..i {
                     let scale = (k[i][i] * k[j][j]).sqrt();
-                    assert!((k[i][j] - k[j][i]).abs() < 1e-3 * scale, "K[{i}][{j}] = {} vs K[{j}][{i}] = {} at {q0:?}", k[i][j], k[j][i]);
+                    assert!(
+                        (k[i][j] - k[j][i]).abs() < 1e-3 * scale,
+                        "K[{i}][{j}] = {} vs K[{j}][{i}] = {} at {q0:?}",
+                        k[i][j],
+                        k[j][i]
+                    );
                 }
             }
         }
@@ -1045,7 +1164,13 @@ mod tests {
         let mut acc = 0.0;
         for i in 0..n {
             let t = i as f64 * 1e-3;
-            let (fx, fz, my) = m.forces(3.0 * (0.628 * t).sin(), 0.8 * (0.628 * t).cos(), 0.02 * (0.628 * t).sin()).unwrap();
+            let (fx, fz, my) = m
+                .forces(
+                    3.0 * (0.628 * t).sin(),
+                    0.8 * (0.628 * t).cos(),
+                    0.02 * (0.628 * t).sin(),
+                )
+                .unwrap();
             acc += fx + fz + my;
             iters += m.lines().iter().map(|l| l.last_iterations() as u64).sum::<u64>();
         }

@@ -17,6 +17,9 @@
 //! [`Waves`] value is built (constructors or [`Waves::new`]); the dispersion relation is never
 //! solved during a kinematics call.
 
+// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::fmt;
@@ -208,17 +211,26 @@ impl Jonswap {
     /// Validates the parameters and computes the normalisation.
     pub fn new(hs: f64, tp: f64, gamma: f64) -> Result<Self, WaveError> {
         if !(hs.is_finite() && hs >= 0.0) {
-            return Err(WaveError::InvalidParameter(format!("Hs = {hs} m must be finite and ≥ 0")));
+            return Err(WaveError::InvalidParameter(format!(
+                "Hs = {hs} m must be finite and ≥ 0"
+            )));
         }
         if !(tp.is_finite() && tp > 0.0) {
-            return Err(WaveError::InvalidParameter(format!("Tp = {tp} s must be finite and > 0")));
+            return Err(WaveError::InvalidParameter(format!(
+                "Tp = {tp} s must be finite and > 0"
+            )));
         }
-        if !(gamma.is_finite() && gamma >= 1.0 && gamma <= 20.0) {
+        if !(gamma.is_finite() && (1.0..=20.0).contains(&gamma)) {
             return Err(WaveError::InvalidParameter(format!(
                 "JONSWAP gamma = {gamma} must lie in [1, 20]"
             )));
         }
-        let mut s = Jonswap { hs, tp, gamma, norm: 1.0 };
+        let mut s = Jonswap {
+            hs,
+            tp,
+            gamma,
+            norm: 1.0,
+        };
         // With u = 5/4·(ω_p/ω)⁴ the integral of ω⁻⁵·exp(−5/4(ω_p/ω)⁴)·γ^r becomes
         // 1/(5ω_p⁴)·∫₀^∞ e^{−u}·γ^{r(u)} du, and ∫₀^∞ e^{−u} du = 1 for the PM part.
         let (_, total) = s.cumulative_u();
@@ -351,7 +363,13 @@ impl Waves {
     /// A wave field from explicit components (k as given); precomputes the per-component
     /// constants.
     pub fn new(depth: f64, g: f64, components: Vec<WaveComponent>) -> Self {
-        let mut w = Waves { depth, g, components, prepared: Vec::new(), prepared_depth: f64::NAN };
+        let mut w = Waves {
+            depth,
+            g,
+            components,
+            prepared: Vec::new(),
+            prepared_depth: f64::NAN,
+        };
         w.prepare();
         w
     }
@@ -372,7 +390,12 @@ impl Waves {
         Self::new(
             depth,
             g,
-            vec![WaveComponent { amplitude: f64::NAN, omega: f64::NAN, k: f64::NAN, phase: 0.0 }],
+            vec![WaveComponent {
+                amplitude: f64::NAN,
+                omega: f64::NAN,
+                k: f64::NAN,
+                phase: 0.0,
+            }],
         )
     }
 
@@ -383,7 +406,9 @@ impl Waves {
             )));
         }
         if !(g.is_finite() && g > 0.0) {
-            return Err(WaveError::InvalidParameter(format!("g = {g} m/s² must be finite and > 0")));
+            return Err(WaveError::InvalidParameter(format!(
+                "g = {g} m/s² must be finite and > 0"
+            )));
         }
         Ok(())
     }
@@ -394,20 +419,35 @@ impl Waves {
     pub fn try_regular(height: f64, period: f64, phase: f64, depth: f64, g: f64) -> Result<Self, WaveError> {
         Self::check_depth_g(depth, g)?;
         if !(height.is_finite() && height >= 0.0) {
-            return Err(WaveError::InvalidParameter(format!("wave height = {height} m must be finite and ≥ 0")));
+            return Err(WaveError::InvalidParameter(format!(
+                "wave height = {height} m must be finite and ≥ 0"
+            )));
         }
         if !(period.is_finite() && period > 0.0) {
-            return Err(WaveError::InvalidParameter(format!("wave period = {period} s must be finite and > 0")));
+            return Err(WaveError::InvalidParameter(format!(
+                "wave period = {period} s must be finite and > 0"
+            )));
         }
         if !phase.is_finite() {
-            return Err(WaveError::InvalidParameter(format!("wave phase = {phase} rad must be finite")));
+            return Err(WaveError::InvalidParameter(format!(
+                "wave phase = {phase} rad must be finite"
+            )));
         }
         if height == 0.0 {
             return Ok(Self::calm(depth, g));
         }
         let omega = 2.0 * PI / period;
         let k = wave_number(omega, depth, g);
-        Ok(Self::new(depth, g, vec![WaveComponent { amplitude: 0.5 * height, omega, k, phase }]))
+        Ok(Self::new(
+            depth,
+            g,
+            vec![WaveComponent {
+                amplitude: 0.5 * height,
+                omega,
+                k,
+                phase,
+            }],
+        ))
     }
 
     /// As [`Waves::try_regular`]; on invalid input it returns a field whose outputs are NaN and
@@ -456,8 +496,7 @@ impl Waves {
 
     /// As [`Waves::try_jonswap`]; on invalid input it returns a field whose outputs are NaN.
     pub fn jonswap(hs: f64, tp: f64, gamma: f64, seed: u64, n_components: usize, depth: f64, g: f64) -> Self {
-        Self::try_jonswap(hs, tp, gamma, seed, n_components, depth, g)
-            .unwrap_or_else(|_| Self::invalid(depth, g))
+        Self::try_jonswap(hs, tp, gamma, seed, n_components, depth, g).unwrap_or_else(|_| Self::invalid(depth, g))
     }
 
     /// Checks depth, g and every component (finite, amplitude ≥ 0, ω ≥ 0, and k consistent
@@ -507,7 +546,11 @@ impl Waves {
     fn prepared_ok(&self) -> bool {
         self.prepared.len() == self.components.len()
             && self.prepared_depth.to_bits() == self.depth.to_bits()
-            && self.prepared.iter().zip(&self.components).all(|(p, c)| p.k.to_bits() == c.k.to_bits())
+            && self
+                .prepared
+                .iter()
+                .zip(&self.components)
+                .all(|(p, c)| p.k.to_bits() == c.k.to_bits())
     }
 
     /// Linear Airy kinematics at (x, z, t) with Wheeler stretching: the profile is evaluated at
@@ -643,7 +686,10 @@ impl Ramp {
 
     /// No ramp: the factor is 1 at every finite time.
     pub fn none() -> Self {
-        Ramp { t_start: f64::NEG_INFINITY, duration: 0.0 }
+        Ramp {
+            t_start: f64::NEG_INFINITY,
+            duration: 0.0,
+        }
     }
 
     /// The ramp factor in [0, 1].
@@ -704,7 +750,12 @@ mod tests {
             (a.p_dyn, b.p_dyn, scale_p, "p_dyn"),
         ];
         for (x, y, s, name) in pairs {
-            assert!((x - y).abs() <= tol * s, "{name}: {x} vs {y} (diff {:e}, allowed {:e})", (x - y).abs(), tol * s);
+            assert!(
+                (x - y).abs() <= tol * s,
+                "{name}: {x} vs {y} (diff {:e}, allowed {:e})",
+                (x - y).abs(),
+                tol * s
+            );
         }
     }
 
@@ -748,7 +799,10 @@ mod tests {
             let q0 = k0 * h;
             let k = wave_number(w, h, G);
             let dev = k / k0 - 1.0 - q0 * q0 / 6.0;
-            assert!(dev.abs() <= 0.031 * q0.powi(4) + 4e-16, "h = {h}, T = {t}: dev {dev:e}, q0 = {q0}");
+            assert!(
+                dev.abs() <= 0.031 * q0.powi(4) + 4e-16,
+                "h = {h}, T = {t}: dev {dev:e}, q0 = {q0}"
+            );
             assert!((k / k0 - 1.0).abs() > 0.0 || q0 < 1e-8);
         }
     }
@@ -795,14 +849,21 @@ mod tests {
                 let t_crest = c.phase / w;
                 let kin = wv.kinematics_linear(0.0, 0.0, t_crest, RHO);
                 let u_mwl = a * w / (k * h).tanh();
-                assert!((kin.u - u_mwl).abs() <= 1e-12 * u_mwl, "h {h} T {period}: {} vs {u_mwl}", kin.u);
+                assert!(
+                    (kin.u - u_mwl).abs() <= 1e-12 * u_mwl,
+                    "h {h} T {period}: {} vs {u_mwl}",
+                    kin.u
+                );
                 // zero up-crossing (θ = −π/2 ⇒ sin θ = −1; use θ = π/2: sin = 1)
                 let t_q = (c.phase - 0.5 * PI) / w;
                 let kin = wv.kinematics_linear(0.0, 0.0, t_q, RHO);
                 assert!((kin.w - a * w).abs() <= 1e-12 * a * w, "w(MWL) {} vs {}", kin.w, a * w);
                 // bottom: w = 0 exactly (sinh 0), ∂w/∂t = 0
                 let kin = wv.kinematics_linear(5.0, -h, 1.3, RHO);
-                assert!(kin.w.abs() <= 1e-15 * a * w && kin.dw_dt.abs() <= 1e-15 * a * w * w, "{kin:?}");
+                assert!(
+                    kin.w.abs() <= 1e-15 * a * w && kin.dw_dt.abs() <= 1e-15 * a * w * w,
+                    "{kin:?}"
+                );
             }
         }
     }
@@ -822,7 +883,11 @@ mod tests {
                 assert!((got - want).abs() <= 1e-12 * RHO * G * c.amplitude, "{got} vs {want}");
                 let eta = wv.elevation(x, t);
                 let ps = wv.kinematics(x, eta, t, RHO).p_dyn;
-                assert!((ps - RHO * G * eta).abs() <= 1e-12 * RHO * G * c.amplitude, "{ps} vs {}", RHO * G * eta);
+                assert!(
+                    (ps - RHO * G * eta).abs() <= 1e-12 * RHO * G * c.amplitude,
+                    "{ps} vs {}",
+                    RHO * G * eta
+                );
             }
         }
     }
@@ -905,13 +970,22 @@ mod tests {
         comps.extend(b.components.clone());
         let ab = Waves::new(h, G, comps);
         for &(x, z, t) in &[(0.0, -5.0, 0.0), (4.0, -30.0, 1.7)] {
-            let (ka, kb, kab) = (a.kinematics_linear(x, z, t, RHO), b.kinematics_linear(x, z, t, RHO), ab.kinematics_linear(x, z, t, RHO));
+            let (ka, kb, kab) = (
+                a.kinematics_linear(x, z, t, RHO),
+                b.kinematics_linear(x, z, t, RHO),
+                ab.kinematics_linear(x, z, t, RHO),
+            );
             assert!((ka.u + kb.u - kab.u).abs() < 1e-14 * 10.0);
             assert!((ka.p_dyn + kb.p_dyn - kab.p_dyn).abs() < 1e-9);
         }
         // the general (n > 1) path with a zero-amplitude extra component equals the fast path
         let mut c2 = a.components.clone();
-        c2.push(WaveComponent { amplitude: 0.0, omega: 1.0, k: wave_number(1.0, h, G), phase: 0.0 });
+        c2.push(WaveComponent {
+            amplitude: 0.0,
+            omega: 1.0,
+            k: wave_number(1.0, h, G),
+            phase: 0.0,
+        });
         let a2 = Waves::new(h, G, c2);
         for &(x, z, t) in &[(0.0, 0.5, 0.0), (4.0, -30.0, 1.7), (1.0, -0.2, 3.0)] {
             let (k1, k2) = (a.kinematics(x, z, t, RHO), a2.kinematics(x, z, t, RHO));
@@ -996,11 +1070,20 @@ mod tests {
             }
             m0 *= dw;
             let want = hs * hs / 16.0;
-            assert!((m0 / want - 1.0).abs() < 1e-6, "γ = {gamma}: m0 = {m0}, Hs²/16 = {want}");
+            assert!(
+                (m0 / want - 1.0).abs() < 1e-6,
+                "γ = {gamma}: m0 = {m0}, Hs²/16 = {want}"
+            );
             // peak: the grid maximum lies within one grid step of ω_p
             let grid: Vec<f64> = (0..20_001).map(|i| 0.5 * wp + i as f64 * 1e-4 * wp).collect();
-            let imax = (0..grid.len()).max_by(|&a, &b| s.density(grid[a]).total_cmp(&s.density(grid[b]))).unwrap();
-            assert!((grid[imax] - wp).abs() <= 1e-4 * wp, "γ = {gamma}: peak at {} vs {wp}", grid[imax]);
+            let imax = (0..grid.len())
+                .max_by(|&a, &b| s.density(grid[a]).total_cmp(&s.density(grid[b])))
+                .unwrap();
+            assert!(
+                (grid[imax] - wp).abs() <= 1e-4 * wp,
+                "γ = {gamma}: peak at {} vs {wp}",
+                grid[imax]
+            );
         }
         let pm = Jonswap::new(hs, tp, 1.0).unwrap();
         for &w in &[0.5 * wp, wp, 1.7 * wp, 4.0 * wp] {
@@ -1050,7 +1133,11 @@ mod tests {
             }
         }
         assert!(worst < 1e-9, "band energy vs m0/n: worst relative error {worst:e}");
-        assert!((densest.1 - wp).abs() < 0.003 * wp, "densest band at {} vs ω_p {wp}", densest.1);
+        assert!(
+            (densest.1 - wp).abs() < 0.003 * wp,
+            "densest band at {} vs ω_p {wp}",
+            densest.1
+        );
     }
 
     /// Same seed → bit-identical sea; another seed → other phases, same frequencies; phases in
@@ -1062,7 +1149,14 @@ mod tests {
         let c = Waves::jonswap(2.0, 10.0, 3.3, 8, 300, 100.0, G);
         assert_eq!(a.components, b.components);
         assert!(a.components.iter().zip(&c.components).all(|(x, y)| x.omega == y.omega));
-        assert!(a.components.iter().zip(&c.components).filter(|(x, y)| x.phase != y.phase).count() > 290);
+        assert!(
+            a.components
+                .iter()
+                .zip(&c.components)
+                .filter(|(x, y)| x.phase != y.phase)
+                .count()
+                > 290
+        );
         let n = a.components.len() as f64;
         assert!(a.components.iter().all(|c| (0.0..2.0 * PI).contains(&c.phase)));
         let mean = a.components.iter().map(|c| c.phase).sum::<f64>() / n;
@@ -1090,8 +1184,16 @@ mod tests {
             let fd = (r.factor(t + d) - r.factor(t - d)) / (2.0 * d);
             // at the two ends the second derivative jumps by (π/D)²/2, so the central difference
             // is off by (π/D)²/2·δ/4 ≈ 2·10⁻⁶ there
-            let tol = if i == 0 || i == 80 { 0.25 * (PI / 8.0).powi(2) * d } else { 1e-8 };
-            assert!((fd - r.derivative(t)).abs() < tol, "t = {t}: {fd} vs {}", r.derivative(t));
+            let tol = if i == 0 || i == 80 {
+                0.25 * (PI / 8.0).powi(2) * d
+            } else {
+                1e-8
+            };
+            assert!(
+                (fd - r.derivative(t)).abs() < tol,
+                "t = {t}: {fd} vs {}",
+                r.derivative(t)
+            );
             if i > 0 {
                 assert!(r.factor(t) >= r.factor(t - 0.1));
             }
@@ -1124,7 +1226,10 @@ mod tests {
                 acc += k.u + k.w + k.du_dt + k.dw_dt + k.p_dyn;
             }
             let dt = t0.elapsed().as_secs_f64();
-            println!("{name}: {:.1} ns per kinematics call ({n} calls, checksum {acc:e})", dt / n as f64 * 1e9);
+            println!(
+                "{name}: {:.1} ns per kinematics call ({n} calls, checksum {acc:e})",
+                dt / n as f64 * 1e9
+            );
         }
     }
 }
