@@ -142,6 +142,9 @@ struct Derived {
     /// F_cyl at the start state, computed by the same code as during the run.
     f_cyl0: f64,
     force_start: f64,
+    inv_mcv_l: f64,
+    inv_mcv_h: f64,
+    inv_mass: f64,
 }
 
 /// Everything the right-hand side computes, for outputs.
@@ -201,6 +204,9 @@ impl Tensioner {
             r_acc: p.c_acc / (p.a_acc * p.a_acc),
             f_cyl0: 0.0,
             force_start: 0.0,
+            inv_mcv_l: 1.0 / (m_l * p.cv_gas),
+            inv_mcv_h: 1.0 / (m_h * p.cv_gas),
+            inv_mass: 1.0 / mass,
         };
         let mut x = [0.0; N];
         x[IY] = p.y0;
@@ -434,8 +440,8 @@ impl Tensioner {
             (p_h + self.dp_total(q, k_arv), -q)
         };
         let vdot_l = self.c.a_cap * v;
-        dx[ITL] = (-p_l * vdot_l + p.ha_lpv * (p.t_amb - x[ITL])) / (self.c.m_l * p.cv_gas);
-        dx[ITH] = (-p_h * vdot_h + p.ha_hpv * (p.t_amb - x[ITH])) / (self.c.m_h * p.cv_gas);
+        dx[ITL] = (-p_l * vdot_l + p.ha_lpv * (p.t_amb - x[ITL])) * self.c.inv_mcv_l;
+        dx[ITH] = (-p_h * vdot_h + p.ha_hpv * (p.t_amb - x[ITH])) * self.c.inv_mcv_h;
 
         let f_cyl = p_o * p.a_ann - p_l * self.c.a_cap + p.p_amb * self.c.a_rod;
         let f_fric = p.f_coulomb * (v / p.v_coulomb).tanh() + p.c_viscous * v;
@@ -459,7 +465,7 @@ impl Tensioner {
                     + p.m_piston * i.platform_accel_z
                     - f_fric
                     + f_stop;
-                net / self.c.mass
+                net * self.c.inv_mass
             }
             Mode::VelocityIn => 0.0,
         };
@@ -486,8 +492,9 @@ impl Tensioner {
         x: &[f64; N],
         h: f64,
         active: [bool; 2],
+        k1_known: Option<&[f64; N]>,
         stats: &mut Stats,
-    ) -> ([f64; N], [f64; N]) {
+    ) -> ([f64; N], [f64; N], [f64; N]) {
         const C2: f64 = 1.0 / 5.0;
         const C3: f64 = 3.0 / 10.0;
         const C4: f64 = 4.0 / 5.0;
@@ -530,7 +537,13 @@ impl Tensioner {
             }
             out
         };
-        let k1 = self.eval(t, x, active).0;
+        let k1 = match k1_known {
+            Some(k) => *k,
+            None => {
+                stats.rhs_evals += 1;
+                self.eval(t, x, active).0
+            }
+        };
         let k2 = self.eval(t + C2 * h, &comb(&[(&k1, A21)]), active).0;
         let k3 = self.eval(t + C3 * h, &comb(&[(&k1, A31), (&k2, A32)]), active).0;
         let k4 = self.eval(t + C4 * h, &comb(&[(&k1, A41), (&k2, A42), (&k3, A43)]), active).0;
@@ -546,13 +559,13 @@ impl Tensioner {
             .0;
         let xn = comb(&[(&k1, B1), (&k3, B3), (&k4, B4), (&k5, B5), (&k6, B6)]);
         let k7 = self.eval(t + h, &xn, active).0;
-        stats.rhs_evals += 7;
+        stats.rhs_evals += 6;
         let mut err = [0.0; N];
         for i in 0..N {
             err[i] = h
                 * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
-        (xn, err)
+        (xn, err, k7)
     }
 
     /// Max-norm of the error scaled by rel_tol·(max(|x|, |x_new|) + reference).
@@ -651,6 +664,9 @@ impl Tensioner {
         let mut tau = 0.0; // local time in [0, h]
         let mut stats = self.stats;
         let mut budget = MAX_SUBSTEPS;
+        // First-same-as-last: the last stage of an accepted step is the first of the next one
+        // (same inputs within a call, same stop modes).
+        let mut fsal: Option<[f64; N]> = None;
         while tau < h {
             if budget == 0 {
                 return Err(StepError::Integrator {
@@ -680,7 +696,8 @@ impl Tensioner {
                 });
             }
             let t_now = t0 + tau;
-            let (xn, err) = self.dp_step(t_now, &self.x, hh, self.active, &mut stats);
+            let (xn, err, k7) =
+                self.dp_step(t_now, &self.x, hh, self.active, fsal.as_ref(), &mut stats);
             let en = self.error_norm(&self.x, &xn, &err);
             if !(en <= 1.0) {
                 stats.rejected += 1;
@@ -710,7 +727,8 @@ impl Tensioner {
                     if !(mid > lo && mid < hi) {
                         break;
                     }
-                    let (xm, _) = self.dp_step(t_now, &self.x, mid, self.active, &mut stats);
+                    let (xm, _, _) =
+                        self.dp_step(t_now, &self.x, mid, self.active, fsal.as_ref(), &mut stats);
                     if changed(self, &xm) {
                         hi = mid;
                         x_hi = xm;
@@ -726,7 +744,9 @@ impl Tensioner {
                 return Err(StepError::NonPhysical { t: t_now + h_acc, what });
             }
             self.x = x_acc;
+            let modes_before = self.active;
             self.switch_modes(&x_acc);
+            fsal = if h_acc == hh && self.active == modes_before { Some(k7) } else { None };
             stats.accepted += 1;
             tau = if h_acc == remaining { h } else { tau + h_acc };
             // After an event the accepted piece is shorter than hh; the proposal made for hh

@@ -357,7 +357,9 @@ fn small_oscillation_frequency_matches_linearised_gas_stiffness() {
 /// rel_tol·(U_L + U_H + M·v_max·(v_max + 1) + F_max·(S + |y|)), summed over the sub-steps.
 #[test]
 fn energy_is_conserved_without_losses() {
-    let p = lossless(Params::default());
+    let mut p = lossless(Params::default());
+    p.rel_tol = 1e-10; // tighter than the default so that the worst-case bound is informative
+    let p = p;
     let mut t = Tensioner::new(p.clone()).unwrap();
     let f = 288.0e3;
     set_force(&mut t, f);
@@ -716,8 +718,10 @@ fn invalid_parameters_are_named() {
 #[test]
 #[ignore]
 fn bench_88s_scenario() {
-    for waves in [false, true] {
-        let mut t = Tensioner::new(Params::default()).unwrap();
+    for (waves, tol) in [(false, 1e-10), (true, 1e-10), (true, 1e-9)] {
+        let mut p = Params::default();
+        p.rel_tol = tol;
+        let mut t = Tensioner::new(p).unwrap();
         let f0 = t.force_start();
         let start = std::time::Instant::now();
         for n in 0..88_000 {
@@ -731,10 +735,11 @@ fn bench_88s_scenario() {
         }
         let el = start.elapsed();
         eprintln!(
-            "bench waves={waves}: 88 000 steps in {:.3} s; {:?}; contacts {}",
+            "bench waves={waves} rel_tol={tol:e}: 88 000 steps in {:.3} s; {:?}; contacts {}",
             el.as_secs_f64(),
             t.stats(),
             t.outputs().endstop_contacts
         );
     }
 }
+
