@@ -9,5 +9,8 @@ pub struct Fmu {
 }
 
 pub fn all() -> Vec<Fmu> {
-    vec![Fmu { id: dat_tensioner::fmu::MODEL_IDENTIFIER, package: "fmu-tensioner", description: dat_tensioner::fmu::TensionerFmu::model_description }]
+    vec![
+        Fmu { id: dat_tensioner::fmu::MODEL_IDENTIFIER, package: "fmu-tensioner", description: dat_tensioner::fmu::TensionerFmu::model_description },
+        Fmu { id: riser_platform::fmu::MODEL_IDENTIFIER, package: "fmu-riser", description: riser_platform::fmu::RiserFmu::model_description },
+    ]
 }

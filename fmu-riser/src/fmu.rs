@@ -1,0 +1,330 @@
+//! The `riser_platform` FMU: the variable table and the one export-macro call. FMI call order,
+//! pointers, panics and FMU state are handled by `fmi2::export`; the physics is in [`crate::system`].
+
+use crate::system::{CouplingMode, Inputs, Outputs, Params, PayoutMode, RiserPlatform, SeaKind};
+use fmi2::description::{Causality::*, DefaultExperiment, ModelDescription, Variability::*};
+use fmi2::table::{Boolean, Integer, Real, Table};
+use fmi2::{Model, ModelError, ModelResult};
+use serde::{Deserialize, Serialize};
+
+pub const MODEL_IDENTIFIER: &str = "riser_platform";
+
+/// Integer-coded choices as the host set them (validated at fmi2ExitInitializationMode).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+struct Codes {
+    sea: i32,
+    coupling: i32,
+    payout_mode: i32,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RiserFmu {
+    p: Params,
+    codes: Codes,
+    inp: Inputs,
+    start_time: f64,
+    model: Option<RiserPlatform>,
+    out: Outputs,
+    fresh: bool,
+    hull_mass: f64,
+    stack_mass: f64,
+    stack_weight: f64,
+    dt_used: f64,
+}
+
+macro_rules! param {
+    ($name:literal, $unit:literal, $desc:literal, $($field:ident).+) => {
+        Real { name: $name, causality: Parameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &RiserFmu| f.p.$($field).+, set: Some(|f: &mut RiserFmu, v| f.p.$($field).+ = v) }
+    };
+}
+macro_rules! output {
+    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
+        Real { name: $name, causality: Output, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.out.$field, set: None }
+    };
+}
+macro_rules! input {
+    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
+        Real { name: $name, causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.inp.$field, set: Some(|f: &mut RiserFmu, v| { f.inp.$field = v; f.fresh = false; }) }
+    };
+}
+macro_rules! calc {
+    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
+        Real { name: $name, causality: CalculatedParameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &RiserFmu| f.$field, set: None }
+    };
+}
+macro_rules! int_param {
+    ($name:literal, $desc:literal, $get:expr, $set:expr) => {
+        Integer { name: $name, causality: Parameter, variability: Fixed, description: $desc, get: $get, set: Some($set) }
+    };
+}
+
+static REALS: &[Real<RiserFmu>] = &[
+    param!("env.rho", "kg/m3", "Sea water density", rho),
+    param!("env.g", "m/s2", "Gravitational acceleration", g),
+    param!("env.depth", "m", "Water depth h (seabed at z = -h)", depth),
+    param!("waves.height", "m", "Regular wave height H (waves.kind = 1)", wave_height),
+    param!("waves.period", "s", "Regular wave period T (waves.kind = 1)", wave_period),
+    param!("waves.phase", "rad", "Regular wave phase at x = 0, t = 0", wave_phase),
+    param!("waves.Hs", "m", "JONSWAP significant wave height (waves.kind = 2)", hs),
+    param!("waves.Tp", "s", "JONSWAP peak period (waves.kind = 2)", tp),
+    param!("waves.gamma", "1", "JONSWAP peak enhancement factor", gamma),
+    param!("waves.ramp_start", "s", "Start of the smooth ramp of waves and current", ramp_start),
+    param!("waves.ramp_duration", "s", "Duration of the ramp (0.5*(1 - cos(pi*s)))", ramp_duration),
+    param!("current.surface_speed", "m/s", "Current at MWL, falling linearly to 0 at the seabed", current_surface),
+    param!("riser.OD", "m", "Riser pipe outer diameter", riser_od),
+    param!("riser.wall", "m", "Riser pipe wall thickness", riser_wall),
+    param!("riser.E", "Pa", "Young's modulus of the riser steel", riser_e),
+    param!("riser.density", "kg/m3", "Density of the riser steel", riser_density),
+    param!("riser.z_lfj", "m", "Height of the lower flex joint (bottom node) at rest", z_lfj),
+    param!("riser.z_top", "m", "Height of the tension ring (top node) at rest", z_top),
+    param!("riser.Cd", "1", "Normal drag coefficient of the riser", riser_cd),
+    param!("riser.Ca", "1", "Normal added-mass coefficient of the riser", riser_ca),
+    param!("riser.Cd_axial", "1", "Tangential drag coefficient of the riser", riser_cd_axial),
+    param!("riser.damping_ratio", "1", "Axial structural damping as a fraction of a segment's critical damping", riser_damping_ratio),
+    param!("lmrp.mass", "kg", "LMRP mass", lmrp_mass),
+    param!("lmrp.volume", "m3", "LMRP displaced volume", lmrp_volume),
+    param!("lmrp.height", "m", "LMRP height (its bottom is this far below the LFJ)", lmrp_height),
+    param!("lmrp.Ca", "1", "LMRP added-mass coefficient on its volume", lmrp_ca),
+    param!("lmrp.CdA_vertical", "m2", "LMRP vertical drag coefficient times area", lmrp_cda_vertical),
+    param!("lmrp.CdA_lateral", "m2", "LMRP lateral drag coefficient times area", lmrp_cda_lateral),
+    param!("ufj.stiffness", "N.m/rad", "Upper flex joint rotational stiffness", ufj_stiffness),
+    param!("lfj.stiffness", "N.m/rad", "Lower flex joint rotational stiffness", lfj_stiffness),
+    param!("spar.diameter", "m", "Spar hull diameter", spar_diameter),
+    param!("spar.draft", "m", "Spar draft", spar_draft),
+    param!("spar.freeboard", "m", "Spar freeboard", spar_freeboard),
+    param!("spar.zG", "m", "Height of the spar's centre of gravity", spar_zg),
+    param!("spar.kyy", "m", "Pitch radius of gyration about the centre of gravity", spar_kyy),
+    param!("spar.Cd", "1", "Hull drag coefficient (Morison strips)", spar_cd),
+    param!("spar.Ca", "1", "Hull added-mass coefficient (Morison strips)", spar_ca),
+    param!("spar.Ca_end", "1", "Keel added-mass coefficient (heave)", spar_ca_end),
+    param!("spar.Cd_end", "1", "Keel drag coefficient (heave)", spar_cd_end),
+    param!("mooring.anchor_radius", "m", "Horizontal distance of the anchors from the spar axis", mooring.anchor_radius),
+    param!("mooring.fairlead_radius", "m", "Fairlead radius in the body frame", mooring.fairlead_radius),
+    param!("mooring.fairlead_z", "m", "Fairlead height in the body frame", mooring.fairlead_z),
+    param!("mooring.length", "m", "Unstretched length of each mooring line", mooring.length),
+    param!("mooring.mass_per_length", "kg/m", "Mooring chain mass per length in air", mooring.mass_per_length),
+    param!("mooring.steel_density", "kg/m3", "Mooring chain steel density (for its submerged weight)", mooring.steel_density),
+    param!("mooring.EA", "N", "Axial stiffness of each mooring line", mooring.ea),
+    param!("mooring.azimuth0", "rad", "Azimuth of the first mooring line (the others follow at equal spacing)", mooring.azimuth0),
+    param!("cylinder.z_attachment", "m", "Height of the cylinder's drill-floor attachment in the body frame", z_attachment),
+    param!("cylinder.closed_length", "m", "Attachment-to-ring distance with the cylinder fully retracted", closed_length),
+    param!("cylinder.stroke", "m", "Cylinder stroke S (shared with the tensioner)", stroke),
+    param!("cylinder.y0", "m", "Start stroke y0 (shared with the tensioner)", y0),
+    param!("winch.EA", "N", "Axial stiffness EA of the winch wire standing in for the cylinder", wire_ea),
+    param!("winch.damping", "N.s/m", "Axial damping of the winch wire", wire_damping),
+    param!("winch.tension_start", "N", "Static wire tension at the start (link it to tensioner.cylinder.force_start)", tension_start),
+    param!("endstop.k", "N/m", "Stiffness of the ring-attachment end-stop contact", endstop_k),
+    param!("endstop.d", "N.s/m", "Damping of the ring-attachment end-stop contact", endstop_d),
+    param!("guide.stiffness", "N/m", "Lateral stiffness keeping the tension ring on the platform axis", guide_stiffness),
+    param!("guide.damping", "N.s/m", "Lateral damping of the ring guide", guide_damping),
+    param!("disconnect.time", "s", "Time of the LMRP disconnect (or the disconnect input, whichever first)", t_disconnect),
+    param!("solver.dt_internal", "s", "Internal integration step; 0 = automatic from the stability bound", dt_internal),
+    param!("solver.fluid_dt", "s", "Sampling interval of wave kinematics and mooring solution", fluid_dt),
+    input!("winch.payout_rate", "m/s", "Winch payout rate (connect tensioner.piston.velocity)", payout_rate),
+    input!("winch.payout", "m", "Payout since start for drift-free mode (connect tensioner.piston.payout)", payout),
+    input!("winch.force", "N", "Wire force applied between attachment and ring (kinematic-kinetic mode, connect tensioner.rod.force_out)", wire_force),
+    output!("winch.tension", "N", "Wire tension (connect to tensioner.rod.force)", winch_tension),
+    output!("winch.accel", "m/s2", "Rod-end extension acceleration along the wire", winch_accel),
+    output!("winch.velocity", "m/s", "Rod-end extension velocity along the wire (kinematic-kinetic mode output)", winch_velocity),
+    output!("winch.payout_used", "m", "Payout the wire has used since the start", winch_payout),
+    output!("platform.surge", "m", "Platform surge", platform_surge),
+    output!("platform.heave", "m", "Platform heave", platform_heave),
+    output!("platform.pitch", "rad", "Platform pitch", platform_pitch),
+    output!("platform.accel_z", "m/s2", "Vertical acceleration of the platform at the cylinder attachment", platform_accel_z),
+    output!("riser.top_tension", "N", "Effective tension in the top riser segment (negative in compression)", riser_top_tension),
+    output!("endstop.force", "N", "Compressive end-stop contact force between ring and attachment", endstop_force),
+    output!("lmrp.x", "m", "LMRP (bottom node) horizontal position", lmrp_x),
+    output!("lmrp.z", "m", "LMRP (bottom node, LFJ) height", lmrp_z),
+    output!("lmrp.vz", "m/s", "LMRP vertical velocity", lmrp_vz),
+    output!("lmrp.clearance", "m", "LMRP bottom above the BOP top", lmrp_clearance),
+    output!("connector.force", "N", "LMRP connector force while latched (0 after the disconnect)", connector_force),
+    output!("ufj.angle", "rad", "Upper flex joint angle", ufj_angle),
+    output!("lfj.angle", "rad", "Lower flex joint angle", lfj_angle),
+    output!("wave.elevation", "m", "Wave elevation at the platform", wave_elevation),
+    calc!("platform.hull_mass", "kg", "Hull mass from ballasting at the given draft in the static state", hull_mass),
+    calc!("riser.stack_mass", "kg", "Mass of the disconnected stack (riser steel + LMRP)", stack_mass),
+    calc!("riser.stack_submerged_weight", "N", "Submerged weight of the disconnected stack", stack_weight),
+    calc!("solver.dt_used", "s", "Internal integration step in use", dt_used),
+];
+
+static INTEGERS: &[Integer<RiserFmu>] = &[
+    int_param!("waves.kind", "Sea state: 0 = calm, 1 = regular Airy waves, 2 = irregular JONSWAP", |f: &RiserFmu| f.codes.sea, |f: &mut RiserFmu, v| f.codes.sea = v),
+    int_param!("waves.seed", "JONSWAP random phase seed", |f: &RiserFmu| f.p.seed as i32, |f: &mut RiserFmu, v| f.p.seed = v as u32 as u64),
+    int_param!("waves.n_components", "JONSWAP component count", |f: &RiserFmu| f.p.n_components as i32, |f: &mut RiserFmu, v| f.p.n_components = v.max(0) as usize),
+    int_param!("riser.n_segments", "Number of riser segments", |f: &RiserFmu| f.p.n_segments as i32, |f: &mut RiserFmu, v| f.p.n_segments = v.max(0) as usize),
+    int_param!("spar.strips", "Number of Morison strips along the hull", |f: &RiserFmu| f.p.spar_strips as i32, |f: &mut RiserFmu, v| f.p.spar_strips = v.max(0) as usize),
+    int_param!("mooring.n_lines", "Number of mooring lines", |f: &RiserFmu| f.p.mooring.n_lines as i32, |f: &mut RiserFmu, v| f.p.mooring.n_lines = v.max(0) as usize),
+    int_param!("coupling.mode", "Exchange direction: 0 = payout rate in, tension out (kinetic-kinematic); 1 = wire force in, rod velocity out (kinematic-kinetic)", |f: &RiserFmu| f.codes.coupling, |f: &mut RiserFmu, v| f.codes.coupling = v),
+    int_param!("winch.payout_mode", "0 = integrate the payout rate; 1 = drift-free: payout input plus rate times the time since the communication point", |f: &RiserFmu| f.codes.payout_mode, |f: &mut RiserFmu, v| f.codes.payout_mode = v),
+    Integer { name: "endstop.contacts", causality: Output, variability: Discrete, description: "Number of end-stop contact episodes so far",
+        get: |f: &RiserFmu| f.out.endstop_contacts, set: None },
+];
+
+static BOOLEANS: &[Boolean<RiserFmu>] = &[
+    Boolean { name: "disconnect", causality: Input, variability: Discrete, description: "Release the LMRP when this becomes true (besides disconnect.time)",
+        get: |f: &RiserFmu| f.inp.disconnect, set: Some(|f: &mut RiserFmu, v| { f.inp.disconnect = v; f.fresh = false; }) },
+    Boolean { name: "disconnected", causality: Output, variability: Discrete, description: "True once the LMRP has been released (connect to tensioner.arv.trigger)",
+        get: |f: &RiserFmu| f.out.disconnected, set: None },
+];
+
+pub static TABLE: Table<RiserFmu> = Table { reals: REALS, integers: INTEGERS, booleans: BOOLEANS };
+
+/// Params field → FMI name, for messages (the model's errors name fields).
+fn fmi_name(field: &str) -> String {
+    let key = field.replace("mooring.", "");
+    let hit = REALS.iter().find(|r| {
+        let n = r.name.rsplit('.').next().unwrap_or("").to_ascii_lowercase().replace('_', "");
+        n == key.to_ascii_lowercase().replace('_', "")
+    });
+    match hit {
+        Some(r) => format!("{} (field {})", r.name, field),
+        None => field.to_string(),
+    }
+}
+
+impl RiserFmu {
+    fn params(&self) -> ModelResult<Params> {
+        let mut p = self.p.clone();
+        p.sea = match self.codes.sea {
+            0 => SeaKind::Calm,
+            1 => SeaKind::Regular,
+            2 => SeaKind::Jonswap,
+            v => return Err(ModelError::new(format!("parameter 'waves.kind' = {} is not valid: use 0 (calm), 1 (regular) or 2 (JONSWAP)", v))),
+        };
+        p.coupling = match self.codes.coupling {
+            0 => CouplingMode::PayoutRate,
+            1 => CouplingMode::Force,
+            v => return Err(ModelError::new(format!("parameter 'coupling.mode' = {} is not valid: use 0 (payout rate in) or 1 (force in)", v))),
+        };
+        p.payout_mode = match self.codes.payout_mode {
+            0 => PayoutMode::Rate,
+            1 => PayoutMode::DriftFree,
+            v => return Err(ModelError::new(format!("parameter 'winch.payout_mode' = {} is not valid: use 0 (rate) or 1 (drift-free)", v))),
+        };
+        Ok(p)
+    }
+
+    fn build(&self) -> ModelResult<RiserPlatform> {
+        RiserPlatform::new(self.params()?, self.start_time)
+            .map_err(|e| ModelError::new(format!("parameter {} is not valid: {}", fmi_name(&e.field), e.reason)))
+    }
+
+    fn refresh(&mut self) -> ModelResult<()> {
+        if self.model.is_none() {
+            let m = self.build()?;
+            self.hull_mass = m.hull_mass();
+            self.stack_mass = m.stack_mass();
+            self.stack_weight = m.stack_submerged_weight();
+            self.dt_used = m.dt_internal();
+            self.model = Some(m);
+            self.fresh = false;
+        }
+        if !self.fresh {
+            let m = self.model.as_mut().expect("built above");
+            m.set_inputs(self.inp);
+            self.out = m.outputs();
+            self.fresh = true;
+        }
+        Ok(())
+    }
+
+    fn invalidate(&mut self) {
+        self.model = None;
+        self.fresh = false;
+    }
+}
+
+impl Model for RiserFmu {
+    fn model_description() -> ModelDescription {
+        let mut md = ModelDescription::co_simulation_fmu(
+            "riser_platform",
+            MODEL_IDENTIFIER,
+            "Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, SPEC.md section 3.",
+            env!("CARGO_PKG_VERSION"),
+        );
+        md.default_experiment = Some(DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) });
+        md.model_variables = TABLE.variables(&RiserFmu::instantiate("", ""));
+        md.finish()
+    }
+
+    fn instantiate(_name: &str, _res: &str) -> Self {
+        let p = Params::default();
+        let codes = Codes {
+            sea: match p.sea {
+                SeaKind::Calm => 0,
+                SeaKind::Regular => 1,
+                SeaKind::Jonswap => 2,
+            },
+            coupling: if p.coupling == CouplingMode::Force { 1 } else { 0 },
+            payout_mode: if p.payout_mode == PayoutMode::DriftFree { 1 } else { 0 },
+        };
+        RiserFmu {
+            p,
+            codes,
+            inp: Inputs::default(),
+            start_time: 0.0,
+            model: None,
+            out: Outputs::default(),
+            fresh: false,
+            hull_mass: 0.0,
+            stack_mass: 0.0,
+            stack_weight: 0.0,
+            dt_used: 0.0,
+        }
+    }
+
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        self.refresh()?;
+        TABLE.get_real(self, vr)
+    }
+    fn set_real(&mut self, vr: u32, v: f64) -> ModelResult<()> {
+        let is_param = REALS.get(vr as usize).map(|r| r.causality == Parameter).unwrap_or(false);
+        TABLE.set_real(self, vr, v)?;
+        if is_param {
+            self.invalidate();
+        }
+        Ok(())
+    }
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        self.refresh()?;
+        TABLE.get_integer(self, vr)
+    }
+    fn set_integer(&mut self, vr: u32, v: i32) -> ModelResult<()> {
+        TABLE.set_integer(self, vr, v)?;
+        self.invalidate();
+        Ok(())
+    }
+    fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
+        self.refresh()?;
+        TABLE.get_boolean(self, vr)
+    }
+    fn set_boolean(&mut self, vr: u32, v: bool) -> ModelResult<()> {
+        let is_param = BOOLEANS.get(vr as usize).map(|r| r.causality == Parameter).unwrap_or(false);
+        TABLE.set_boolean(self, vr, v)?;
+        if is_param {
+            self.invalidate();
+        }
+        Ok(())
+    }
+
+    fn enter_initialization(&mut self, start_time: f64, _stop: Option<f64>) -> ModelResult<()> {
+        self.start_time = start_time;
+        self.invalidate();
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> ModelResult<()> {
+        self.invalidate();
+        self.refresh()
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()> {
+        let m = self.model.as_mut().ok_or_else(|| ModelError::new("the model is not initialised"))?;
+        m.set_inputs(self.inp);
+        m.step(t, h).map_err(|e| ModelError::new(e.to_string()))?;
+        self.fresh = false;
+        Ok(())
+    }
+}
+
+fmi2::export_fmu!(RiserFmu);

@@ -1,0 +1,415 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="riser_platform" guid="{7fb896e8-ee77-7ec3-69f9-4501f3e8610e}" description="Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, SPEC.md section 3." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="riser_platform" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+      <DisplayUnit name="kN" factor="0.001"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+      <DisplayUnit name="N.m/deg" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+      <DisplayUnit name="kN/m" factor="0.001"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="0.00001"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+      <DisplayUnit name="t" factor="0.001"/>
+    </Unit>
+    <Unit name="kg/m">
+      <BaseUnit kg="1" m="-1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000.0"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+      <DisplayUnit name="cm2" factor="10000.0"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="l" factor="1000.0"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents"/>
+    <Category name="logStatusWarning"/>
+    <Category name="logStatusDiscard"/>
+    <Category name="logStatusError"/>
+    <Category name="logStatusFatal"/>
+    <Category name="logAll"/>
+  </LogCategories>
+  <DefaultExperiment startTime="-8.0" stopTime="80.0" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="env.rho" valueReference="0" description="Sea water density" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" start="1025.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="env.g" valueReference="1" description="Gravitational acceleration" causality="parameter" variability="fixed">
+      <Real unit="m/s2" start="9.80665"/>
+    </ScalarVariable>
+    <ScalarVariable name="env.depth" valueReference="2" description="Water depth h (seabed at z = -h)" causality="parameter" variability="fixed">
+      <Real unit="m" start="100.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.height" valueReference="3" description="Regular wave height H (waves.kind = 1)" causality="parameter" variability="fixed">
+      <Real unit="m" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.period" valueReference="4" description="Regular wave period T (waves.kind = 1)" causality="parameter" variability="fixed">
+      <Real unit="s" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.phase" valueReference="5" description="Regular wave phase at x = 0, t = 0" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.Hs" valueReference="6" description="JONSWAP significant wave height (waves.kind = 2)" causality="parameter" variability="fixed">
+      <Real unit="m" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.Tp" valueReference="7" description="JONSWAP peak period (waves.kind = 2)" causality="parameter" variability="fixed">
+      <Real unit="s" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.gamma" valueReference="8" description="JONSWAP peak enhancement factor" causality="parameter" variability="fixed">
+      <Real unit="1" start="3.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.ramp_start" valueReference="9" description="Start of the smooth ramp of waves and current" causality="parameter" variability="fixed">
+      <Real unit="s" start="-8.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.ramp_duration" valueReference="10" description="Duration of the ramp (0.5*(1 - cos(pi*s)))" causality="parameter" variability="fixed">
+      <Real unit="s" start="8.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="current.surface_speed" valueReference="11" description="Current at MWL, falling linearly to 0 at the seabed" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.OD" valueReference="12" description="Riser pipe outer diameter" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.4064"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.wall" valueReference="13" description="Riser pipe wall thickness" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0159"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.E" valueReference="14" description="Young&apos;s modulus of the riser steel" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="bar" start="207000000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.density" valueReference="15" description="Density of the riser steel" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" start="7850.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.z_lfj" valueReference="16" description="Height of the lower flex joint (bottom node) at rest" causality="parameter" variability="fixed">
+      <Real unit="m" start="-85.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.z_top" valueReference="17" description="Height of the tension ring (top node) at rest" causality="parameter" variability="fixed">
+      <Real unit="m" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.Cd" valueReference="18" description="Normal drag coefficient of the riser" causality="parameter" variability="fixed">
+      <Real unit="1" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.Ca" valueReference="19" description="Normal added-mass coefficient of the riser" causality="parameter" variability="fixed">
+      <Real unit="1" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.Cd_axial" valueReference="20" description="Tangential drag coefficient of the riser" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.008"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.damping_ratio" valueReference="21" description="Axial structural damping as a fraction of a segment&apos;s critical damping" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.mass" valueReference="22" description="LMRP mass" causality="parameter" variability="fixed">
+      <Real unit="kg" start="20000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.volume" valueReference="23" description="LMRP displaced volume" causality="parameter" variability="fixed">
+      <Real unit="m3" start="2.55"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.height" valueReference="24" description="LMRP height (its bottom is this far below the LFJ)" causality="parameter" variability="fixed">
+      <Real unit="m" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.Ca" valueReference="25" description="LMRP added-mass coefficient on its volume" causality="parameter" variability="fixed">
+      <Real unit="1" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.CdA_vertical" valueReference="26" description="LMRP vertical drag coefficient times area" causality="parameter" variability="fixed">
+      <Real unit="m2" start="6.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.CdA_lateral" valueReference="27" description="LMRP lateral drag coefficient times area" causality="parameter" variability="fixed">
+      <Real unit="m2" start="6.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ufj.stiffness" valueReference="28" description="Upper flex joint rotational stiffness" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="572957.7951308233"/>
+    </ScalarVariable>
+    <ScalarVariable name="lfj.stiffness" valueReference="29" description="Lower flex joint rotational stiffness" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="572957.7951308233"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.diameter" valueReference="30" description="Spar hull diameter" causality="parameter" variability="fixed">
+      <Real unit="m" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.draft" valueReference="31" description="Spar draft" causality="parameter" variability="fixed">
+      <Real unit="m" start="12.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.freeboard" valueReference="32" description="Spar freeboard" causality="parameter" variability="fixed">
+      <Real unit="m" start="11.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.zG" valueReference="33" description="Height of the spar&apos;s centre of gravity" causality="parameter" variability="fixed">
+      <Real unit="m" start="-10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.kyy" valueReference="34" description="Pitch radius of gyration about the centre of gravity" causality="parameter" variability="fixed">
+      <Real unit="m" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.Cd" valueReference="35" description="Hull drag coefficient (Morison strips)" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.Ca" valueReference="36" description="Hull added-mass coefficient (Morison strips)" causality="parameter" variability="fixed">
+      <Real unit="1" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.Ca_end" valueReference="37" description="Keel added-mass coefficient (heave)" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.Cd_end" valueReference="38" description="Keel drag coefficient (heave)" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.anchor_radius" valueReference="39" description="Horizontal distance of the anchors from the spar axis" causality="parameter" variability="fixed">
+      <Real unit="m" start="400.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.fairlead_radius" valueReference="40" description="Fairlead radius in the body frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.fairlead_z" valueReference="41" description="Fairlead height in the body frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="-8.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.length" valueReference="42" description="Unstretched length of each mooring line" causality="parameter" variability="fixed">
+      <Real unit="m" start="440.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.mass_per_length" valueReference="43" description="Mooring chain mass per length in air" causality="parameter" variability="fixed">
+      <Real unit="kg/m" start="115.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.steel_density" valueReference="44" description="Mooring chain steel density (for its submerged weight)" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" start="7850.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.EA" valueReference="45" description="Axial stiffness of each mooring line" causality="parameter" variability="fixed">
+      <Real unit="N" start="500000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.azimuth0" valueReference="46" description="Azimuth of the first mooring line (the others follow at equal spacing)" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="cylinder.z_attachment" valueReference="47" description="Height of the cylinder&apos;s drill-floor attachment in the body frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="10.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="cylinder.closed_length" valueReference="48" description="Attachment-to-ring distance with the cylinder fully retracted" causality="parameter" variability="fixed">
+      <Real unit="m" start="4.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="cylinder.stroke" valueReference="49" description="Cylinder stroke S (shared with the tensioner)" causality="parameter" variability="fixed">
+      <Real unit="m" start="3.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="cylinder.y0" valueReference="50" description="Start stroke y0 (shared with the tensioner)" causality="parameter" variability="fixed">
+      <Real unit="m" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.EA" valueReference="51" description="Axial stiffness EA of the winch wire standing in for the cylinder" causality="parameter" variability="fixed">
+      <Real unit="N" start="100000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.damping" valueReference="52" description="Axial damping of the winch wire" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="20000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.tension_start" valueReference="53" description="Static wire tension at the start (link it to tensioner.cylinder.force_start)" causality="parameter" variability="fixed">
+      <Real unit="N" start="374000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="endstop.k" valueReference="54" description="Stiffness of the ring-attachment end-stop contact" causality="parameter" variability="fixed">
+      <Real unit="N/m" start="1000000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="endstop.d" valueReference="55" description="Damping of the ring-attachment end-stop contact" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="1000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="guide.stiffness" valueReference="56" description="Lateral stiffness keeping the tension ring on the platform axis" causality="parameter" variability="fixed">
+      <Real unit="N/m" start="100000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="guide.damping" valueReference="57" description="Lateral damping of the ring guide" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="30000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="disconnect.time" valueReference="58" description="Time of the LMRP disconnect (or the disconnect input, whichever first)" causality="parameter" variability="fixed">
+      <Real unit="s" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.dt_internal" valueReference="59" description="Internal integration step; 0 = automatic from the stability bound" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.fluid_dt" valueReference="60" description="Sampling interval of wave kinematics and mooring solution" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.payout_rate" valueReference="61" description="Winch payout rate (connect tensioner.piston.velocity)" causality="input">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.payout" valueReference="62" description="Payout since start for drift-free mode (connect tensioner.piston.payout)" causality="input">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.force" valueReference="63" description="Wire force applied between attachment and ring (kinematic-kinetic mode, connect tensioner.rod.force_out)" causality="input">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.tension" valueReference="64" description="Wire tension (connect to tensioner.rod.force)" causality="output">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.accel" valueReference="65" description="Rod-end extension acceleration along the wire" causality="output">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.velocity" valueReference="66" description="Rod-end extension velocity along the wire (kinematic-kinetic mode output)" causality="output">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.payout_used" valueReference="67" description="Payout the wire has used since the start" causality="output">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform.surge" valueReference="68" description="Platform surge" causality="output">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform.heave" valueReference="69" description="Platform heave" causality="output">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform.pitch" valueReference="70" description="Platform pitch" causality="output">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform.accel_z" valueReference="71" description="Vertical acceleration of the platform at the cylinder attachment" causality="output">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.top_tension" valueReference="72" description="Effective tension in the top riser segment (negative in compression)" causality="output">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="endstop.force" valueReference="73" description="Compressive end-stop contact force between ring and attachment" causality="output">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.x" valueReference="74" description="LMRP (bottom node) horizontal position" causality="output">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.z" valueReference="75" description="LMRP (bottom node, LFJ) height" causality="output">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.vz" valueReference="76" description="LMRP vertical velocity" causality="output">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="lmrp.clearance" valueReference="77" description="LMRP bottom above the BOP top" causality="output">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="connector.force" valueReference="78" description="LMRP connector force while latched (0 after the disconnect)" causality="output">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="ufj.angle" valueReference="79" description="Upper flex joint angle" causality="output">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="lfj.angle" valueReference="80" description="Lower flex joint angle" causality="output">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="wave.elevation" valueReference="81" description="Wave elevation at the platform" causality="output">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="platform.hull_mass" valueReference="82" description="Hull mass from ballasting at the given draft in the static state" causality="calculatedParameter" variability="fixed">
+      <Real unit="kg"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.stack_mass" valueReference="83" description="Mass of the disconnected stack (riser steel + LMRP)" causality="calculatedParameter" variability="fixed">
+      <Real unit="kg"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.stack_submerged_weight" valueReference="84" description="Submerged weight of the disconnected stack" causality="calculatedParameter" variability="fixed">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.dt_used" valueReference="85" description="Internal integration step in use" causality="calculatedParameter" variability="fixed">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.kind" valueReference="0" description="Sea state: 0 = calm, 1 = regular Airy waves, 2 = irregular JONSWAP" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.seed" valueReference="1" description="JONSWAP random phase seed" causality="parameter" variability="fixed">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="waves.n_components" valueReference="2" description="JONSWAP component count" causality="parameter" variability="fixed">
+      <Integer start="100"/>
+    </ScalarVariable>
+    <ScalarVariable name="riser.n_segments" valueReference="3" description="Number of riser segments" causality="parameter" variability="fixed">
+      <Integer start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="spar.strips" valueReference="4" description="Number of Morison strips along the hull" causality="parameter" variability="fixed">
+      <Integer start="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.n_lines" valueReference="5" description="Number of mooring lines" causality="parameter" variability="fixed">
+      <Integer start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="coupling.mode" valueReference="6" description="Exchange direction: 0 = payout rate in, tension out (kinetic-kinematic); 1 = wire force in, rod velocity out (kinematic-kinetic)" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="winch.payout_mode" valueReference="7" description="0 = integrate the payout rate; 1 = drift-free: payout input plus rate times the time since the communication point" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="endstop.contacts" valueReference="8" description="Number of end-stop contact episodes so far" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="disconnect" valueReference="0" description="Release the LMRP when this becomes true (besides disconnect.time)" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="disconnected" valueReference="1" description="True once the LMRP has been released (connect to tensioner.arv.trigger)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="95"/>
+      <Unknown index="97"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="95"/>
+      <Unknown index="97"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
