@@ -2,6 +2,9 @@
 //! deterministic. See [`tensioner`] for the equations, signs and numerics, [`params`] for the
 //! reference case and its sizing arithmetic.
 
+// `!(x > 0.0)` is used on purpose throughout: it is true for NaN, which `x <= 0.0` is not.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod params;
 pub mod tensioner;
 

@@ -235,14 +235,15 @@ impl Params {
     /// Returns NaN when no positive area can do it (the other losses already exceed the need).
     pub fn arv_area_for_steady_recoil(&self, f_rod: f64, v: f64) -> f64 {
         let a_rod = self.a_rod();
-        let f_cyl0 = self.p_hpv0 * self.a_ann - self.p_lpv0 * (self.a_ann + a_rod)
-            + self.p_amb * a_rod;
+        let f_cyl0 =
+            self.p_hpv0 * self.a_ann - self.p_lpv0 * (self.a_ann + a_rod) + self.p_amb * a_rod;
         let f_fric = self.f_coulomb * (v / self.v_coulomb).tanh() + self.c_viscous * v;
         let f_cyl_needed = f_rod + self.m_piston * self.g - f_fric;
         let dp_needed = (f_cyl_needed - f_cyl0) / self.a_ann;
         let q = self.a_ann * v;
         let k_line = orifice_coefficient(self.rho_oil, self.cd_line, self.a_line);
-        let dp_other = k_line * reg_sq(q, self.q_laminar) + self.c_acc * q / (self.a_acc * self.a_acc);
+        let dp_other =
+            k_line * reg_sq(q, self.q_laminar) + self.c_acc * q / (self.a_acc * self.a_acc);
         let dp_arv = dp_needed - dp_other;
         let shape = reg_sq_inflow(q, self.q_laminar);
         // dp_arv = k_arv·shape with k_arv = ρ/(2·C_D²·A²) > 0; both negative for inflow.
@@ -256,7 +257,11 @@ impl Params {
     /// Checks every field; the error names the first bad field and says why.
     pub fn validate(&self) -> Result<(), ParamError> {
         fn err(field: &'static str, value: f64, reason: &str) -> Result<(), ParamError> {
-            Err(ParamError { field, value, reason: reason.to_string() })
+            Err(ParamError {
+                field,
+                value,
+                reason: reason.to_string(),
+            })
         }
         let positive: [(&'static str, f64); 26] = [
             ("a_ann", self.a_ann),
@@ -314,7 +319,11 @@ impl Params {
             }
         }
         if !self.g.is_finite() || self.g < 0.0 {
-            return err("g", self.g, "must be a finite number >= 0 (gravity points down, -z)");
+            return err(
+                "g",
+                self.g,
+                "must be a finite number >= 0 (gravity points down, -z)",
+            );
         }
         if !self.p_amb.is_finite() || self.p_amb < 0.0 {
             return err("p_amb", self.p_amb, "must be a finite number >= 0");
@@ -338,7 +347,11 @@ impl Params {
             );
         }
         if self.rel_tol > 1.0e-3 {
-            return err("rel_tol", self.rel_tol, "must be <= 1e-3 (a looser tolerance is not meaningful)");
+            return err(
+                "rel_tol",
+                self.rel_tol,
+                "must be <= 1e-3 (a looser tolerance is not meaningful)",
+            );
         }
         if self.h_max > 1.0 {
             return err("h_max", self.h_max, "must be <= 1 s");

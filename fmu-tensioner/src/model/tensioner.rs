@@ -193,7 +193,12 @@ impl Tensioner {
         let v_h0 = p.v_hpv + p.v_acc_gas0;
         let m_l = p.p_lpv0 * v_l0 / (p.r_gas * p.t_lpv0);
         let m_h = p.p_hpv0 * v_h0 / (p.r_gas * p.t_hpv0);
-        let mass = p.m_piston + if p.mode == Mode::ForceIn { p.m_interface } else { 0.0 };
+        let mass = p.m_piston
+            + if p.mode == Mode::ForceIn {
+                p.m_interface
+            } else {
+                0.0
+            };
         let c = Derived {
             a_rod,
             a_cap,
@@ -318,7 +323,8 @@ impl Tensioner {
     /// M_int is not used in this direction: the interface-mass trick belongs to the force input.
     fn rod_force_kinematic(&self, e: &Eval) -> f64 {
         let m = self.p.m_piston;
-        self.c.force_start + (e.f_cyl - self.c.f_cyl0) + e.f_fric - e.f_stop
+        self.c.force_start + (e.f_cyl - self.c.f_cyl0) + e.f_fric
+            - e.f_stop
             - m * self.inputs.platform_accel_z
             + m * self.a_est
     }
@@ -460,7 +466,8 @@ impl Tensioner {
             Mode::ForceIn => {
                 let i = &self.inputs;
                 // Relative to the start values: exactly zero at rest at y0 under force_start.
-                let net = (i.rod_force - self.c.force_start) - (f_cyl - self.c.f_cyl0)
+                let net = (i.rod_force - self.c.force_start)
+                    - (f_cyl - self.c.f_cyl0)
                     - p.m_interface * i.rod_accel
                     + p.m_piston * i.platform_accel_z
                     - f_fric
@@ -479,7 +486,11 @@ impl Tensioner {
             f_cyl,
             f_fric,
             f_stop,
-            accel: if p.mode == Mode::ForceIn { accel } else { self.a_est },
+            accel: if p.mode == Mode::ForceIn {
+                accel
+            } else {
+                self.a_est
+            },
             arv_area: area.unwrap_or(0.0),
         };
         (dx, e)
@@ -545,10 +556,22 @@ impl Tensioner {
             }
         };
         let k2 = self.eval(t + C2 * h, &comb(&[(&k1, A21)]), active).0;
-        let k3 = self.eval(t + C3 * h, &comb(&[(&k1, A31), (&k2, A32)]), active).0;
-        let k4 = self.eval(t + C4 * h, &comb(&[(&k1, A41), (&k2, A42), (&k3, A43)]), active).0;
+        let k3 = self
+            .eval(t + C3 * h, &comb(&[(&k1, A31), (&k2, A32)]), active)
+            .0;
+        let k4 = self
+            .eval(
+                t + C4 * h,
+                &comb(&[(&k1, A41), (&k2, A42), (&k3, A43)]),
+                active,
+            )
+            .0;
         let k5 = self
-            .eval(t + C5 * h, &comb(&[(&k1, A51), (&k2, A52), (&k3, A53), (&k4, A54)]), active)
+            .eval(
+                t + C5 * h,
+                &comb(&[(&k1, A51), (&k2, A52), (&k3, A53), (&k4, A54)]),
+                active,
+            )
             .0;
         let k6 = self
             .eval(
@@ -562,8 +585,8 @@ impl Tensioner {
         stats.rhs_evals += 6;
         let mut err = [0.0; N];
         for i in 0..N {
-            err[i] = h
-                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            err[i] =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
         (xn, err, k7)
     }
@@ -588,7 +611,10 @@ impl Tensioner {
         let (p_l, v_l) = self.gas_l(x);
         let (p_h, v_h, x_acc) = self.gas_h(x);
         if !(v_l > 0.0) {
-            return Some(format!("LPV-circuit gas volume {v_l} m^3 <= 0 at stroke {} m", x[IY]));
+            return Some(format!(
+                "LPV-circuit gas volume {v_l} m^3 <= 0 at stroke {} m",
+                x[IY]
+            ));
         }
         let v_acc = self.p.v_acc_gas0 - self.p.a_acc * x_acc;
         if !(v_acc > 0.0) || !(v_h > 0.0) {
@@ -606,10 +632,16 @@ impl Tensioner {
         if self.p.oil_compressible {
             let v_ann = self.p.a_ann * (self.p.stroke - x[IY] + self.p.dead_length);
             if !(v_ann > 0.0) {
-                return Some(format!("annulus oil volume {v_ann} m^3 <= 0 at stroke {} m", x[IY]));
+                return Some(format!(
+                    "annulus oil volume {v_ann} m^3 <= 0 at stroke {} m",
+                    x[IY]
+                ));
             }
             if !(x[IPA] > 0.0) {
-                return Some(format!("annulus oil pressure {} Pa <= 0 (cavitation)", x[IPA]));
+                return Some(format!(
+                    "annulus oil pressure {} Pa <= 0 (cavitation)",
+                    x[IPA]
+                ));
             }
         }
         None
@@ -701,12 +733,20 @@ impl Tensioner {
             let en = self.error_norm(&self.x, &xn, &err);
             if !(en <= 1.0) {
                 stats.rejected += 1;
-                let fac = if en.is_finite() { (0.9 * en.powf(-0.2)).max(0.1) } else { 0.1 };
+                let fac = if en.is_finite() {
+                    (0.9 * en.powf(-0.2)).max(0.1)
+                } else {
+                    0.1
+                };
                 self.h_next = hh * fac;
                 continue;
             }
             // Step-size proposal for the next sub-step.
-            let fac = if en > 0.0 { (0.9 * en.powf(-0.2)).clamp(0.2, 5.0) } else { 5.0 };
+            let fac = if en > 0.0 {
+                (0.9 * en.powf(-0.2)).clamp(0.2, 5.0)
+            } else {
+                5.0
+            };
             let mut proposal = (hh * fac).min(self.p.h_max);
             if hh < h_try {
                 // Cut short by the end of the step or a breakpoint, not by the error: the
@@ -714,9 +754,8 @@ impl Tensioner {
                 proposal = proposal.max(h_try);
             }
 
-            let changed = |s: &Self, xx: &[f64; N]| {
-                (0..2).any(|e| s.stop_wants_active(xx, e) != s.active[e])
-            };
+            let changed =
+                |s: &Self, xx: &[f64; N]| (0..2).any(|e| s.stop_wants_active(xx, e) != s.active[e]);
             let (x_acc, h_acc) = if changed(self, &xn) {
                 // Locate the first switching instant in (0, hh] by bisection on the step length.
                 stats.events += 1;
@@ -741,12 +780,19 @@ impl Tensioner {
                 (xn, hh)
             };
             if let Some(what) = self.check_physical(&x_acc) {
-                return Err(StepError::NonPhysical { t: t_now + h_acc, what });
+                return Err(StepError::NonPhysical {
+                    t: t_now + h_acc,
+                    what,
+                });
             }
             self.x = x_acc;
             let modes_before = self.active;
             self.switch_modes(&x_acc);
-            fsal = if h_acc == hh && self.active == modes_before { Some(k7) } else { None };
+            fsal = if h_acc == hh && self.active == modes_before {
+                Some(k7)
+            } else {
+                None
+            };
             stats.accepted += 1;
             tau = if h_acc == remaining { h } else { tau + h_acc };
             // After an event the accepted piece is shorter than hh; the proposal made for hh

@@ -6,6 +6,8 @@
 //! sign at every step: a worst-case bound, the real drift is orders of magnitude smaller). Tests
 //! that check an integration result use that bound, computed from the run's own step counter.
 
+#![allow(clippy::field_reassign_with_default)] // tests read best as "default, then change X"
+
 use super::*;
 
 const DT: f64 = 1.0e-3; // communication step used by the tests [s]
@@ -74,7 +76,11 @@ fn default_area_gives_reference_static_tension() {
     assert!((f - 374.0e3).abs() < 1.0e-9 * 374.0e3, "force_start = {f}");
     // SPEC.md §5: A_ann ≈ 0.125 m² (a rough figure); ours follows from the 374 kN balance.
     let p = t.params();
-    assert!((p.a_ann - 388_774.9 / 3.0e6).abs() < 1e-6, "a_ann = {}", p.a_ann);
+    assert!(
+        (p.a_ann - 388_774.9 / 3.0e6).abs() < 1e-6,
+        "a_ann = {}",
+        p.a_ann
+    );
 }
 
 /// At t = 0 with rod_force = force_start and zero accelerations every derivative is exactly zero
@@ -151,7 +157,10 @@ fn adiabatic_closed_cycle_returns_to_start() {
     run_velocity(&mut t, 0.3, 2.0);
     let o = t.outputs();
     assert!((o.stroke - p.y0).abs() < 1e-12);
-    assert!((mid.lpv_t - o0.lpv_t).abs() > 1.0, "cycle must actually change the gas state");
+    assert!(
+        (mid.lpv_t - o0.lpv_t).abs() > 1.0,
+        "cycle must actually change the gas state"
+    );
     let bound = integ_bound(&t, 1.0) + 1e-14;
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
     let errs = [
@@ -210,9 +219,19 @@ fn isothermal_limit_follows_p_v_const() {
             let lag_h = -tau * (g - 1.0) * (-p.a_ann * vel) / vh;
             let tol_l = 0.01 * lag_l.abs() + integ_bound(&t, 1.0);
             let tol_h = 0.01 * lag_h.abs() + integ_bound(&t, 1.0);
-            assert!((dl - lag_l).abs() <= tol_l, "t={} LPV {dl} vs lag {lag_l}", t.time());
-            assert!((dh - lag_h).abs() <= tol_h, "t={} HPV {dh} vs lag {lag_h}", t.time());
-            worst_model = worst_model.max(((dl - lag_l) / lag_l).abs()).max(((dh - lag_h) / lag_h).abs());
+            assert!(
+                (dl - lag_l).abs() <= tol_l,
+                "t={} LPV {dl} vs lag {lag_l}",
+                t.time()
+            );
+            assert!(
+                (dh - lag_h).abs() <= tol_h,
+                "t={} HPV {dh} vs lag {lag_h}",
+                t.time()
+            );
+            worst_model = worst_model
+                .max(((dl - lag_l) / lag_l).abs())
+                .max(((dh - lag_h) / lag_h).abs());
         }
     }
     let o = t.outputs();
@@ -244,7 +263,9 @@ fn temperature_relaxes_with_m_cv_over_ha() {
         let s = t.time();
         let tl = p.t_amb + (p.t_lpv0 - p.t_amb) * (-s / tau_l).exp();
         let th = p.t_amb + (p.t_hpv0 - p.t_amb) * (-s / tau_h).exp();
-        worst = worst.max((o.lpv_t / tl - 1.0).abs()).max((o.hpv_t / th - 1.0).abs());
+        worst = worst
+            .max((o.lpv_t / tl - 1.0).abs())
+            .max((o.hpv_t / th - 1.0).abs());
     }
     let bound = integ_bound(&t, 1.0) + 1e-14;
     eprintln!("relaxation: τ_L = {tau_l:.2} s, τ_H = {tau_h:.1} s, worst rel. error {worst:.3e} (bound {bound:.3e})");
@@ -292,13 +313,20 @@ fn static_force_stroke_curve_matches_gas_law() {
             let tol = integ_bound(&t, amp) + 1e-12;
             let e = (o.cylinder_force / f - 1.0).abs();
             worst = worst.max(e);
-            assert!(e <= tol, "iso={iso} y={target}: F {} vs {f} ({e} > {tol})", o.cylinder_force);
+            assert!(
+                e <= tol,
+                "iso={iso} y={target}: F {} vs {f} ({e} > {tol})",
+                o.cylinder_force
+            );
         }
         eprintln!("static F_cyl(y), iso={iso}: worst relative error {worst:.3e}");
     }
     // The two limits differ (the test can tell them apart): at the cap end by ≈ 1.4 %.
     let p = Params::default();
-    let (fa, fi) = (f_cyl_closed_form(&p, 0.0, false), f_cyl_closed_form(&p, 0.0, true));
+    let (fa, fi) = (
+        f_cyl_closed_form(&p, 0.0, false),
+        f_cyl_closed_form(&p, 0.0, true),
+    );
     assert!((fa / fi - 1.0).abs() > 1e-3);
 }
 
@@ -378,12 +406,18 @@ fn energy_is_conserved_without_losses() {
         let u = (m_l * o.lpv_t + m_h * o.hpv_t) * p.cv_gas;
         u_swing = u_swing.max((u - u0).abs());
         let fmax = o.endstop_force.abs() + o.cylinder_force.abs() + f_ext;
-        per_step = per_step
-            .max(u + p.m_piston * o.velocity.abs() * (o.velocity.abs() + 1.0) + fmax * (p.stroke + o.stroke.abs()));
+        per_step = per_step.max(
+            u + p.m_piston * o.velocity.abs() * (o.velocity.abs() + 1.0)
+                + fmax * (p.stroke + o.stroke.abs()),
+        );
         ke_max = ke_max.max(0.5 * p.m_piston * o.velocity * o.velocity);
         worst = worst.max((e_of(&t) - e0).abs());
     }
-    assert!(t.outputs().endstop_contacts >= 2, "contacts {}", t.outputs().endstop_contacts);
+    assert!(
+        t.outputs().endstop_contacts >= 2,
+        "contacts {}",
+        t.outputs().endstop_contacts
+    );
     let bound = (t.stats().accepted as f64) * p.rel_tol * per_step;
     eprintln!(
         "energy: max drift {worst:.3e} J, kinetic max {ke_max:.3e} J, bound {bound:.3e} J, contacts {}",
@@ -481,7 +515,10 @@ fn recoil_reaches_cap_end_and_settles() {
         if first_hit.is_none() && o.endstop_contacts > 0 {
             first_hit = Some((t.time(), o));
         }
-        assert!(o.endstop_force >= 0.0, "the cap-end stop never pulls (and the gland end is never reached)");
+        assert!(
+            o.endstop_force >= 0.0,
+            "the cap-end stop never pulls (and the gland end is never reached)"
+        );
         if o.stroke > 0.0 {
             assert_eq!(o.endstop_force, 0.0);
         }
@@ -499,7 +536,12 @@ fn recoil_reaches_cap_end_and_settles() {
     // At rest on the stop: velocity ~ 0, penetration = F0/k_s (static: no damper, no friction).
     assert!(o.velocity.abs() < 1e-6, "v = {}", o.velocity);
     let f0 = o.cylinder_force - 288.0e3 - p.m_piston * p.g;
-    assert!(((-o.stroke) / (f0 / p.k_stop) - 1.0).abs() < 1e-3, "{} vs {}", -o.stroke, f0 / p.k_stop);
+    assert!(
+        ((-o.stroke) / (f0 / p.k_stop) - 1.0).abs() < 1e-3,
+        "{} vs {}",
+        -o.stroke,
+        f0 / p.k_stop
+    );
 }
 
 fn prev_v(o: &Outputs) -> f64 {
@@ -568,7 +610,16 @@ fn nan_input_rejected_state_unchanged() {
         t.set_inputs(i);
         let before = format!("{t:?}");
         let err = t.step(DT).unwrap_err();
-        assert!(matches!(err, StepError::InvalidInput { name: "rod_force", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                StepError::InvalidInput {
+                    name: "rod_force",
+                    ..
+                }
+            ),
+            "{err}"
+        );
         assert!(err.to_string().contains("rod_force"));
         assert_eq!(format!("{t:?}"), before);
     }
@@ -622,7 +673,11 @@ fn velocity_in_returns_static_force_at_rest() {
     let o = t.outputs();
     let fric = p.f_coulomb * (0.2 / p.v_coulomb).tanh() + p.c_viscous * 0.2;
     let expect = o.cylinder_force + fric - p.m_piston * p.g;
-    assert!((o.rod_force / expect - 1.0).abs() < 1e-12, "{} vs {expect}", o.rod_force);
+    assert!(
+        (o.rod_force / expect - 1.0).abs() < 1e-12,
+        "{} vs {expect}",
+        o.rod_force
+    );
     assert!((o.stroke - (p.y0 + 0.1)).abs() < 1e-12);
 }
 
@@ -645,7 +700,11 @@ fn default_arv_area_holds_steady_recoil() {
     i.rod_velocity = -0.5;
     t.set_inputs(i);
     let o = t.outputs();
-    eprintln!("ARV: A_ARV = {:.2} cm², F_rod at -0.5 m/s = {:.1} N", p.a_arv * 1e4, o.rod_force);
+    eprintln!(
+        "ARV: A_ARV = {:.2} cm², F_rod at -0.5 m/s = {:.1} N",
+        p.a_arv * 1e4,
+        o.rod_force
+    );
     assert!((o.rod_force / 288.0e3 - 1.0).abs() < 1e-9);
 }
 
@@ -742,4 +801,3 @@ fn bench_88s_scenario() {
         );
     }
 }
-
