@@ -616,8 +616,26 @@ impl Waves {
                 p_dyn: rho * self.g * c.amplitude * cc * co,
             };
         }
+        // Up to BUF components: one sin/cos per component, kept on the stack between the
+        // elevation sum (needed first, for the stretching) and the profile sum.
+        const BUF: usize = 256;
+        let n = self.components.len();
+        let mut sc = [(0.0, 0.0); BUF];
+        let buffered = n <= BUF;
+        let eta = if buffered {
+            let mut eta = 0.0;
+            for (c, slot) in self.components.iter().zip(sc.iter_mut()) {
+                *slot = (c.k * x - c.omega * t + c.phase).sin_cos();
+                eta += c.amplitude * slot.1;
+            }
+            eta
+        } else if wheeler {
+            self.elevation(x, t)
+        } else {
+            0.0
+        };
         let zs = if wheeler {
-            match stretched(z, self.elevation(x, t), h) {
+            match stretched(z, eta, h) {
                 Some(zs) => zs,
                 None => return Kinematics::default(),
             }
@@ -626,11 +644,15 @@ impl Waves {
         };
         let mut k = Kinematics::default();
         let mut pa = 0.0;
-        for (c, p) in self.components.iter().zip(prep) {
+        for (i, (c, p)) in self.components.iter().zip(prep).enumerate() {
             if !p.active {
                 continue;
             }
-            let (s, co) = (c.k * x - c.omega * t + c.phase).sin_cos();
+            let (s, co) = if buffered {
+                sc[i]
+            } else {
+                (c.k * x - c.omega * t + c.phase).sin_cos()
+            };
             let (ch, sh, cc) = profile(p, zs);
             let aw = c.amplitude * c.omega;
             let aw2 = aw * c.omega;
@@ -1138,6 +1160,34 @@ mod tests {
             "densest band at {} vs ω_p {wp}",
             densest.1
         );
+    }
+
+    /// More components than the stack buffer (256) take the unbuffered path, which must give the
+    /// same kinematics as splitting the sea into two buffered halves and superposing them
+    /// (linear below the surface when the stretching is computed from the whole sea: checked on
+    /// the unstretched profile; and the surface cut-off uses the total elevation).
+    #[test]
+    fn many_components_path() {
+        let sea = Waves::jonswap(2.0, 10.0, 3.3, 3, 300, 100.0, G);
+        let (c1, c2) = sea.components.split_at(150);
+        let a = Waves::new(100.0, G, c1.to_vec());
+        let b = Waves::new(100.0, G, c2.to_vec());
+        for &(x, z, t) in &[(0.0, -3.0, 0.0), (5.0, -40.0, 17.0)] {
+            let (ka, kb, ks) = (
+                a.kinematics_linear(x, z, t, RHO),
+                b.kinematics_linear(x, z, t, RHO),
+                sea.kinematics_linear(x, z, t, RHO),
+            );
+            assert!((ka.u + kb.u - ks.u).abs() < 1e-13 && (ka.dw_dt + kb.dw_dt - ks.dw_dt).abs() < 1e-13);
+            assert!((ka.p_dyn + kb.p_dyn - ks.p_dyn).abs() < 1e-9);
+        }
+        let t = 4.0;
+        let eta = sea.elevation(0.0, t);
+        assert!((sea.elevation(0.0, t) - a.elevation(0.0, t) - b.elevation(0.0, t)).abs() < 1e-13);
+        assert_eq!(sea.kinematics(0.0, eta + 1e-6, t, RHO), Kinematics::default());
+        let at = sea.kinematics(0.0, eta, t, RHO);
+        let mwl = sea.kinematics_linear(0.0, 0.0, t, RHO);
+        assert!((at.u - mwl.u).abs() < 1e-12 && (at.p_dyn - mwl.p_dyn).abs() < 1e-8);
     }
 
     /// Same seed → bit-identical sea; another seed → other phases, same frequencies; phases in
