@@ -8,6 +8,7 @@
 
 #![allow(clippy::field_reassign_with_default)] // tests read best as "default, then change X"
 
+use super::params::REFERENCE_ARV_RECOIL_VELOCITY;
 use super::*;
 
 const DT: f64 = 1.0e-3; // communication step used by the tests [s]
@@ -800,4 +801,87 @@ fn bench_88s_scenario() {
             t.outputs().endstop_contacts
         );
     }
+}
+
+/// ARV in action: closed almost at once (t_close = 1 ms) before a 288 kN recoil, the piston
+/// settles within a few M/(dF/dv) ≈ 1500/(2·A_ann²·K_ARV·|Q|) ≈ 5 ms on the quasi-steady speed
+/// that the default A_ARV was sized for at y0 (0.5 m/s). Compared 25 mm below y0: the gas force
+/// has changed by k_gas·0.025 ≈ 290 N there, shifting the speed by ≈ 290/(dF/dv ≈ 3·10⁵ N·s/m)
+/// ≈ 10⁻³ m/s: allow 1 %. Without the ARV the same recoil reaches ≈ 1.9 m/s.
+#[test]
+fn arv_holds_recoil_near_design_speed() {
+    let mut p = Params::default();
+    p.arv_enabled = true;
+    p.t_arv_close = 1e-3;
+    let mut t = Tensioner::new(p.clone()).unwrap();
+    let mut i = t.inputs();
+    i.arv_trigger = true;
+    i.rod_force = 288.0e3;
+    t.set_inputs(i);
+    let mut prev = t.outputs();
+    let y_check = p.y0 - 0.025;
+    let v_at = loop {
+        t.step(DT).unwrap();
+        let o = t.outputs();
+        if o.stroke <= y_check {
+            let s = (prev.stroke - y_check) / (prev.stroke - o.stroke);
+            break prev.velocity + s * (o.velocity - prev.velocity);
+        }
+        prev = o;
+        assert!(t.time() < 1.0);
+    };
+    eprintln!("ARV recoil: v = {v_at:.5} m/s at y0 - 25 mm (design -0.5)");
+    assert!((v_at / REFERENCE_ARV_RECOIL_VELOCITY - 1.0).abs() < 0.01);
+}
+
+/// Gland-end stop: a 50 kN overpull extends the rod to y = S; the stop pushes the rod in
+/// (endstop_force ≤ 0, never pulling it out), one contact episode at least, and the rod comes to
+/// rest at S + F0/k_s with F0 = F_rod + m_p·g − F_cyl the net force pressing it there.
+#[test]
+fn gland_end_stop_pushes_in_and_holds() {
+    let p = Params::default();
+    let mut t = Tensioner::new(p.clone()).unwrap();
+    let f = t.force_start() + 50.0e3;
+    set_force(&mut t, f);
+    for _ in 0..10_000 {
+        t.step(DT).unwrap();
+        let o = t.outputs();
+        assert!(o.endstop_force <= 0.0);
+        if o.stroke < p.stroke {
+            assert_eq!(o.endstop_force, 0.0);
+        }
+    }
+    let o = t.outputs();
+    assert!(o.endstop_contacts >= 1);
+    let f0 = f + p.m_piston * p.g - o.cylinder_force;
+    let d = o.stroke - p.stroke;
+    eprintln!(
+        "gland end: contacts {}, rest penetration {d:.4e} m vs {:.4e}",
+        o.endstop_contacts,
+        f0 / p.k_stop
+    );
+    assert!((d / (f0 / p.k_stop) - 1.0).abs() < 1e-3);
+    assert!((o.endstop_force / -f0 - 1.0).abs() < 1e-3);
+}
+
+/// VelocityIn into the cap-end stop: the piston is driven kinematically 50 mm past y = 0 at
+/// 0.5 m/s; the stop force is then k_s·δ + d_s·δ̇ = 10⁹·0.05 + 10⁶·0.5 = 5.05·10⁷ N, pushing the
+/// rod out, and the rod force the riser side feels drops by it (it must push the rod in).
+#[test]
+fn velocity_in_penetrates_stop_kinematically() {
+    let p = velocity_in(Params::default());
+    let mut t = Tensioner::new(p.clone()).unwrap();
+    run_velocity(&mut t, -0.5, (p.y0 + 0.05) / 0.5);
+    let o = t.outputs();
+    assert!((o.stroke + 0.05).abs() < 1e-9);
+    let expect = p.k_stop * 0.05 + p.d_stop * 0.5;
+    assert!(
+        (o.endstop_force / expect - 1.0).abs() < 1e-6,
+        "{} vs {expect}",
+        o.endstop_force
+    );
+    let fric = p.f_coulomb * (-0.5 / p.v_coulomb).tanh() - p.c_viscous * 0.5;
+    let rod = o.cylinder_force + fric - o.endstop_force - p.m_piston * p.g;
+    assert!((o.rod_force - rod).abs() < 1e-6 * expect);
+    assert_eq!(o.endstop_contacts, 1);
 }
