@@ -97,6 +97,8 @@ pub struct RiserScratch {
     pub t: Vec<[f64; 2]>,
     /// segment lengths
     pub len: Vec<f64>,
+    /// inverse segment lengths
+    pub inv_len: Vec<f64>,
     /// per-segment generalised force dV/ds accumulator
     pub gs: Vec<[f64; 2]>,
     /// node tangents (unit)
@@ -127,6 +129,8 @@ pub struct RiserLine {
     /// node steel weight [N]
     pub w_steel: Vec<f64>,
     pub ea: f64,
+    /// EA/l0 per segment (kept in step with `l0` by the constructor and `set_static_lengths`)
+    pub k_ax: Vec<f64>,
 }
 
 /// Antiderivative used by the hydrostatic potential: H(z) = −min(z, 0)²/2, H' = max(−z, 0).
@@ -214,13 +218,15 @@ impl RiserLine {
             // rotational spring at a node: EI over the mean of the adjacent segment lengths
             *k = ei / (0.5 * (l_nom[i - 1] + l_nom[i]));
         }
-        RiserLine { props, n, l0: l_nom.clone(), l_nom, c_ax, kb, m_s, m_a, v_fk, w_steel, ea }
+        let k_ax = l_nom.iter().map(|l| ea / l).collect();
+        RiserLine { props, n, l0: l_nom.clone(), l_nom, c_ax, kb, m_s, m_a, v_fk, w_steel, ea, k_ax }
     }
 
     pub fn scratch(&self) -> RiserScratch {
         RiserScratch {
             t: vec![[0.0; 2]; self.n],
             len: vec![0.0; self.n],
+            inv_len: vec![0.0; self.n],
             gs: vec![[0.0; 2]; self.n],
             tau: vec![[0.0, -1.0]; self.n + 1],
             tension: vec![0.0; self.n],
@@ -250,11 +256,13 @@ impl RiserLine {
             let dx = pos[j + 1][0] - pos[j][0];
             let dz = pos[j + 1][1] - pos[j][1];
             let l = (dx * dx + dz * dz).sqrt();
-            let t = [dx / l, dz / l];
+            let il = 1.0 / l;
+            let t = [dx * il, dz * il];
             sc.t[j] = t;
             sc.len[j] = l;
+            sc.inv_len[j] = il;
             let ldot = t[0] * (vel[j + 1][0] - vel[j][0]) + t[1] * (vel[j + 1][1] - vel[j][1]);
-            let ten = self.ea * (l - self.l0[j]) / self.l0[j] + self.c_ax[j] * ldot;
+            let ten = self.k_ax[j] * (l - self.l0[j]) + self.c_ax[j] * ldot;
             sc.tension[j] = ten;
             sc.gs[j] = [ten * t[0], ten * t[1]];
             // hydrostatics: U = ρ g A_s l_nom G(z_j, z_j+1); F_z = −∂U/∂z
@@ -272,13 +280,13 @@ impl RiserLine {
             let a = sc.t[i - 1];
             let b = sc.t[i];
             let c = a[0] * b[0] + a[1] * b[1];
-            let la = sc.len[i - 1];
-            let lb = sc.len[i];
+            let ka = kb * sc.inv_len[i - 1];
+            let kbb = kb * sc.inv_len[i];
             // dV/ds_{i−1} = −kb (b − c a)/la ; dV/ds_i = −kb (a − c b)/lb
-            sc.gs[i - 1][0] -= kb * (b[0] - c * a[0]) / la;
-            sc.gs[i - 1][1] -= kb * (b[1] - c * a[1]) / la;
-            sc.gs[i][0] -= kb * (a[0] - c * b[0]) / lb;
-            sc.gs[i][1] -= kb * (a[1] - c * b[1]) / lb;
+            sc.gs[i - 1][0] -= ka * (b[0] - c * a[0]);
+            sc.gs[i - 1][1] -= ka * (b[1] - c * a[1]);
+            sc.gs[i][0] -= kbb * (a[0] - c * b[0]);
+            sc.gs[i][1] -= kbb * (a[1] - c * b[1]);
         }
         // node tangents
         sc.tau[0] = sc.t[0];
@@ -286,8 +294,8 @@ impl RiserLine {
         for i in 1..n {
             let sx = sc.t[i - 1][0] + sc.t[i][0];
             let sz = sc.t[i - 1][1] + sc.t[i][1];
-            let l = (sx * sx + sz * sz).sqrt();
-            sc.tau[i] = [sx / l, sz / l];
+            let il = 1.0 / (sx * sx + sz * sz).sqrt();
+            sc.tau[i] = [sx * il, sz * il];
         }
         // weight
         for i in 0..=n {
@@ -357,9 +365,9 @@ impl RiserLine {
     pub fn add_flex_joint(&self, sc: &mut RiserScratch, j: usize, k: f64, a: [f64; 2]) -> [f64; 2] {
         let t = sc.t[j];
         let c = t[0] * a[0] + t[1] * a[1];
-        let l = sc.len[j];
-        sc.gs[j][0] += k * (a[0] - c * t[0]) / l;
-        sc.gs[j][1] += k * (a[1] - c * t[1]) / l;
+        let kl = k * sc.inv_len[j];
+        sc.gs[j][0] += kl * (a[0] - c * t[0]);
+        sc.gs[j][1] += kl * (a[1] - c * t[1]);
         [-k * t[0], -k * t[1]]
     }
 
@@ -414,6 +422,7 @@ impl RiserLine {
         let mut f = vec![[0.0; 2]; self.n + 1];
         let vel = vec![[0.0; 2]; self.n + 1];
         self.l0 = self.l_nom.clone();
+        self.k_ax = self.l_nom.iter().map(|l| self.ea / l).collect();
         self.forces(pos, &vel, None, &mut sc, &mut f);
         // vertical equilibrium from the top (segments point down):
         // node 0: f_top + f0_z − T_0 = 0 ; node i: T_{i−1} + fi_z − T_i = 0
@@ -423,6 +432,7 @@ impl RiserLine {
             acc += f[j][1];
             ten[j] = acc;
             self.l0[j] = sc.len[j] / (1.0 + ten[j] / self.ea);
+            self.k_ax[j] = self.ea / self.l0[j];
         }
         ten
     }

@@ -1,0 +1,1176 @@
+//! The assembled `riser_platform` model: waves, current, spar, mooring, riser, LMRP, winch wire,
+//! end stop (SPEC.md §3), stepped by velocity Verlet with one force evaluation per internal step.
+//!
+//! Modelling decisions (see also the module docs of `riser`, `platform`, `winch`):
+//! * Platform reference point on the centreline at MWL; the cylinder attachment at body z_att;
+//!   the tension ring is the riser top node, guided laterally onto the platform axis by a stiff
+//!   spring–damper (`guide_stiffness`, `guide_damping`; the reaction acts on the platform at the
+//!   ring's projection on the axis). Axially the ring hangs on the wire and the end stop only.
+//! * Wire stiffness EA_w/L_w: default EA_w = 1e8 N → ≈ 1.8e7 N/m, > 1000× the tensioner's
+//!   ≈ 11 kN/m gas stiffness, while its frequency on the ring mass (≈ 280 rad/s) stays below the
+//!   riser's axial segment frequency, so it does not set the time step.
+//! * UFJ: rotational spring between the top segment and the platform axis (reaction moment on the
+//!   platform); LFJ: between the bottom segment and the vertical while latched. After the release
+//!   the LMRP is a point mass (no rotational inertia), so the LFJ carries no moment.
+//! * LMRP at the bottom node: mass, buoyancy ρgV, isotropic added mass C_a·ρ·V, Froude–Krylov
+//!   (1 + C_a)ρV·a_fluid, drag ½ρ·C_dA·|v|v separately in the vertical (`lmrp_cda_vertical`) and the
+//!   horizontal (`lmrp_cda_lateral`). Latched: the node is fixed and `connector_force` is the
+//!   vertical load the connector carries (positive = tension: the stack pulls the LMRP up).
+//!   No BOP contact after the release (the overpull keeps the LMRP rising).
+//! * Fluid kinematics (waves + current, times the ramp) are sampled at the nodes, hull strips and
+//!   keel on a fixed time grid (`fluid_dt`, default 10 ms, positions at the sampling instant) and
+//!   interpolated linearly in time: the interpolation error (ω·Δt)²/8 ≈ 5e-6 at T = 10 s. Hull
+//!   strips use their nominal depth and the platform's surge position.
+//! * Mooring: the quasi-static catenary is solved on the same grid (Newton, warm-started) together
+//!   with its 3×3 stiffness by forward differences; in between, the force is its first-order
+//!   Taylor expansion in (x, z, θ). Its work is accumulated to give the mooring potential in
+//!   [`RiserPlatform::energy`].
+//! * Time step: Gershgorin bound on the axial/contact stiffness over the node masses gives
+//!   ω_max; dt = 0.5·(2/ω_max)·(√(1 + ζ²) − ζ) with ζ the damping ratio of the stiffest node
+//!   (segment + wire + guide damping), unless `dt_internal` > 0. A communication step in which
+//!   the ring may reach the end stop uses the (smaller) bound that includes the end-stop spring
+//!   and damper. Each communication step is split into ⌈h/dt⌉ equal substeps.
+
+use crate::current::Current;
+use crate::mooring::{Mooring, MooringParams};
+use crate::platform::{Spar, SparParams};
+use crate::riser::{FluidPoint, RiserLine, RiserProps, RiserScratch};
+use crate::waves::{Ramp, Waves};
+use crate::winch::{endstop_energy, endstop_force, unstretched_length, wire_energy, wire_tension, ContactCounter};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum CouplingMode {
+    /// input payout rate, output tension (default, kinetic–kinematic)
+    PayoutRate,
+    /// input wire force, output rod extension velocity (kinematic–kinetic)
+    Force,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PayoutMode {
+    /// L_w = L_w0 + ∫ rate dt
+    Rate,
+    /// L_w = L_w0 + payout_in + rate·(t − t_comm)
+    DriftFree,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SeaKind {
+    Calm,
+    Regular,
+    Jonswap,
+}
+
+/// All parameters, SI units. Defaults: SPEC.md §5 reference case in calm water.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Params {
+    pub rho: f64,
+    pub g: f64,
+    pub depth: f64,
+    pub sea: SeaKind,
+    pub wave_height: f64,
+    pub wave_period: f64,
+    pub wave_phase: f64,
+    pub hs: f64,
+    pub tp: f64,
+    pub gamma: f64,
+    pub seed: u64,
+    pub n_components: usize,
+    pub ramp_start: f64,
+    pub ramp_duration: f64,
+    /// current at MWL, linear to 0 at the seabed [m/s]
+    pub current_surface: f64,
+    pub riser_od: f64,
+    pub riser_wall: f64,
+    pub riser_e: f64,
+    pub riser_density: f64,
+    /// LFJ (bottom node) height at rest [m]
+    pub z_lfj: f64,
+    /// tension ring (top node) height at rest [m]
+    pub z_top: f64,
+    pub n_segments: usize,
+    pub riser_cd: f64,
+    pub riser_ca: f64,
+    pub riser_cd_axial: f64,
+    /// axial structural damping, fraction of a segment's critical damping
+    pub riser_damping_ratio: f64,
+    pub lmrp_mass: f64,
+    pub lmrp_volume: f64,
+    pub lmrp_height: f64,
+    pub lmrp_ca: f64,
+    pub lmrp_cda_vertical: f64,
+    pub lmrp_cda_lateral: f64,
+    /// N·m/rad
+    pub ufj_stiffness: f64,
+    /// N·m/rad
+    pub lfj_stiffness: f64,
+    pub spar_diameter: f64,
+    pub spar_draft: f64,
+    pub spar_freeboard: f64,
+    pub spar_zg: f64,
+    pub spar_kyy: f64,
+    pub spar_cd: f64,
+    pub spar_ca: f64,
+    pub spar_ca_end: f64,
+    pub spar_cd_end: f64,
+    pub spar_strips: usize,
+    /// mooring spread; its rho, g and depth are overridden by the values above
+    pub mooring: MooringParams,
+    /// cylinder attachment height in the body frame [m]
+    pub z_attachment: f64,
+    pub closed_length: f64,
+    pub stroke: f64,
+    pub y0: f64,
+    pub wire_ea: f64,
+    pub wire_damping: f64,
+    pub tension_start: f64,
+    pub endstop_k: f64,
+    pub endstop_d: f64,
+    pub guide_stiffness: f64,
+    pub guide_damping: f64,
+    pub t_disconnect: f64,
+    pub coupling: CouplingMode,
+    pub payout_mode: PayoutMode,
+    /// internal step [s], 0 = automatic
+    pub dt_internal: f64,
+    /// sampling interval of the fluid kinematics and the mooring solution [s]
+    pub fluid_dt: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        let deg = 180.0 / std::f64::consts::PI;
+        Params {
+            rho: 1025.0,
+            g: 9.80665,
+            depth: 100.0,
+            sea: SeaKind::Calm,
+            wave_height: 2.0,
+            wave_period: 10.0,
+            wave_phase: 0.0,
+            hs: 2.0,
+            tp: 10.0,
+            gamma: 3.3,
+            seed: 1,
+            n_components: 100,
+            ramp_start: -8.0,
+            ramp_duration: 8.0,
+            current_surface: 0.0,
+            riser_od: 0.4064,
+            riser_wall: 0.0159,
+            riser_e: 207e9,
+            riser_density: 7850.0,
+            z_lfj: -85.0,
+            z_top: 5.0,
+            n_segments: 30,
+            riser_cd: 1.2,
+            riser_ca: 1.0,
+            riser_cd_axial: 0.008,
+            riser_damping_ratio: 0.05,
+            lmrp_mass: 20_000.0,
+            lmrp_volume: 2.55,
+            lmrp_height: 5.0,
+            lmrp_ca: 1.0,
+            lmrp_cda_vertical: 6.0,
+            lmrp_cda_lateral: 6.0,
+            ufj_stiffness: 10e3 * deg,
+            lfj_stiffness: 10e3 * deg,
+            spar_diameter: 10.0,
+            spar_draft: 12.0,
+            spar_freeboard: 11.0,
+            spar_zg: -10.0,
+            spar_kyy: 5.0,
+            spar_cd: 0.8,
+            spar_ca: 1.0,
+            spar_ca_end: 0.6,
+            spar_cd_end: 0.6,
+            spar_strips: 12,
+            mooring: MooringParams::default(),
+            z_attachment: 10.5,
+            closed_length: 4.0,
+            stroke: 3.0,
+            y0: 1.5,
+            wire_ea: 1e8,
+            wire_damping: 2e4,
+            tension_start: 374e3,
+            endstop_k: 1e9,
+            endstop_d: 1e6,
+            guide_stiffness: 1e8,
+            guide_damping: 3e4,
+            t_disconnect: 20.0,
+            coupling: CouplingMode::PayoutRate,
+            payout_mode: PayoutMode::Rate,
+            dt_internal: 0.0,
+            fluid_dt: 0.01,
+        }
+    }
+}
+
+/// A parameter out of range: names the field and why.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParamError {
+    pub field: String,
+    pub reason: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "parameter `{}`: {}", self.field, self.reason)
+    }
+}
+impl std::error::Error for ParamError {}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum StepError {
+    NonFiniteInput { name: String, value: f64 },
+    InvalidStep { t: f64, h: f64 },
+    Diverged { t: f64, what: String },
+    Mooring { t: f64, message: String },
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::NonFiniteInput { name, value } => write!(f, "input `{name}` = {value} is not finite; the step was not taken"),
+            StepError::InvalidStep { t, h } => write!(f, "invalid step: t = {t}, h = {h} (need finite t and finite h > 0)"),
+            StepError::Diverged { t, what } => write!(
+                f,
+                "the riser_platform state blew up near t = {t} s ({what}); the state was restored to the step start; \
+                 reduce dt_internal or check the inputs"
+            ),
+            StepError::Mooring { t, message } => write!(f, "mooring failed at t = {t} s: {message}"),
+        }
+    }
+}
+impl std::error::Error for StepError {}
+
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+pub struct Inputs {
+    pub payout_rate: f64,
+    pub payout: f64,
+    pub disconnect: bool,
+    pub wire_force: f64,
+}
+
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+pub struct Outputs {
+    pub winch_tension: f64,
+    pub winch_accel: f64,
+    pub winch_velocity: f64,
+    pub winch_payout: f64,
+    pub platform_surge: f64,
+    pub platform_heave: f64,
+    pub platform_pitch: f64,
+    pub platform_accel_z: f64,
+    pub riser_top_tension: f64,
+    pub endstop_force: f64,
+    pub lmrp_x: f64,
+    pub lmrp_z: f64,
+    pub lmrp_vz: f64,
+    pub lmrp_clearance: f64,
+    pub connector_force: f64,
+    pub ufj_angle: f64,
+    pub lfj_angle: f64,
+    pub wave_elevation: f64,
+    pub endstop_contacts: i32,
+    pub disconnected: bool,
+}
+
+/// Fluid samples at two grid times.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct FluidGrid {
+    /// grid index of slot 0 (None = not sampled)
+    k: Option<i64>,
+    nodes: [Vec<FluidPoint>; 2],
+    strips: [Vec<FluidPoint>; 2],
+    keel: [FluidPoint; 2],
+    p_keel: [f64; 2],
+}
+
+/// Mooring linearisation about the last solve.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct MooringLin {
+    k: Option<i64>,
+    q0: [f64; 3],
+    f0: [f64; 3],
+    /// jac[i][j] = ∂F_i/∂q_j
+    jac: [[f64; 3]; 3],
+}
+
+impl MooringLin {
+    fn force(&self, q: &[f64; 3]) -> [f64; 3] {
+        let d = [q[0] - self.q0[0], q[1] - self.q0[1], q[2] - self.q0[2]];
+        let mut f = self.f0;
+        for (i, fi) in f.iter_mut().enumerate() {
+            *fi += self.jac[i][0] * d[0] + self.jac[i][1] * d[1] + self.jac[i][2] * d[2];
+        }
+        f
+    }
+}
+
+/// The dynamic state (everything `step` changes).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct State {
+    t: f64,
+    pos: Vec<[f64; 2]>,
+    vel: Vec<[f64; 2]>,
+    acc: Vec<[f64; 2]>,
+    q: [f64; 3],
+    qd: [f64; 3],
+    qdd: [f64; 3],
+    payout: f64,
+    latched: bool,
+    contacts: ContactCounter,
+    /// work done by the mooring on the platform since the start [J]
+    mooring_work: f64,
+    f_moor: [f64; 3],
+    /// attachment–ring distance at the last evaluation [m]
+    dist: f64,
+    fluid: FluidGrid,
+    moor: MooringLin,
+    out: Outputs,
+}
+
+impl State {
+    /// Field-wise copy reusing the allocations (no allocation in the step).
+    fn copy_from(&mut self, o: &State) {
+        self.t = o.t;
+        self.pos.clone_from(&o.pos);
+        self.vel.clone_from(&o.vel);
+        self.acc.clone_from(&o.acc);
+        self.q = o.q;
+        self.qd = o.qd;
+        self.qdd = o.qdd;
+        self.payout = o.payout;
+        self.latched = o.latched;
+        self.contacts = o.contacts;
+        self.mooring_work = o.mooring_work;
+        self.f_moor = o.f_moor;
+        self.dist = o.dist;
+        self.fluid.k = o.fluid.k;
+        for s in 0..2 {
+            self.fluid.nodes[s].clone_from(&o.fluid.nodes[s]);
+            self.fluid.strips[s].clone_from(&o.fluid.strips[s]);
+        }
+        self.fluid.keel = o.fluid.keel;
+        self.fluid.p_keel = o.fluid.p_keel;
+        self.moor.k = o.moor.k;
+        self.moor.q0 = o.moor.q0;
+        self.moor.f0 = o.moor.f0;
+        self.moor.jac = o.moor.jac;
+        self.out = o.out;
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RiserPlatform {
+    p: Params,
+    line: RiserLine,
+    spar: Spar,
+    mooring: Mooring,
+    waves: Waves,
+    current: Current,
+    ramp: Ramp,
+    fluid_active: bool,
+    t_start: f64,
+    l_w0: f64,
+    dt_auto: f64,
+    dt_contact_auto: f64,
+    lmrp_m_total: f64,
+    hull_mass: f64,
+    stack_mass: f64,
+    stack_submerged_weight: f64,
+    s: State,
+    inputs: Inputs,
+    /// step-local: payout base and rate, communication time
+    payout_base: f64,
+    t_comm: f64,
+    #[serde(skip)]
+    backup: State,
+    #[serde(skip)]
+    sc: RiserScratch,
+    #[serde(skip)]
+    f: Vec<[f64; 2]>,
+    #[serde(skip)]
+    vpred: Vec<[f64; 2]>,
+    #[serde(skip)]
+    fl_nodes: Vec<FluidPoint>,
+    #[serde(skip)]
+    fl_strips: Vec<FluidPoint>,
+}
+
+/// Fraction of the explicit stability bound used for the automatic internal step
+/// (ω_max·dt ≤ 1.3 < 2 for velocity Verlet).
+const SAFETY: f64 = 0.65;
+
+fn perr(field: &str, reason: impl Into<String>) -> ParamError {
+    ParamError { field: field.to_string(), reason: reason.into() }
+}
+
+impl Params {
+    /// Check every field; the error names the field and why.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let positive: [(&str, f64); 27] = [
+            ("rho", self.rho),
+            ("g", self.g),
+            ("depth", self.depth),
+            ("riser_od", self.riser_od),
+            ("riser_wall", self.riser_wall),
+            ("riser_e", self.riser_e),
+            ("riser_density", self.riser_density),
+            ("lmrp_mass", self.lmrp_mass),
+            ("lmrp_height", self.lmrp_height),
+            ("spar_diameter", self.spar_diameter),
+            ("spar_draft", self.spar_draft),
+            ("spar_kyy", self.spar_kyy),
+            ("closed_length", self.closed_length),
+            ("stroke", self.stroke),
+            ("wire_ea", self.wire_ea),
+            ("tension_start", self.tension_start),
+            ("endstop_k", self.endstop_k),
+            ("guide_stiffness", self.guide_stiffness),
+            ("fluid_dt", self.fluid_dt),
+            ("spar_freeboard", self.spar_freeboard),
+            ("wave_period", self.wave_period),
+            ("tp", self.tp),
+            ("gamma", self.gamma),
+            ("z_attachment", self.z_attachment),
+            ("ramp_duration", self.ramp_duration.max(1e-300)),
+            ("hs", self.hs.max(1e-300)),
+            ("wave_height", self.wave_height.max(1e-300)),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(perr(name, format!("= {v} must be finite and > 0")));
+            }
+        }
+        let non_negative: [(&str, f64); 17] = [
+            ("riser_cd", self.riser_cd),
+            ("riser_ca", self.riser_ca),
+            ("riser_cd_axial", self.riser_cd_axial),
+            ("riser_damping_ratio", self.riser_damping_ratio),
+            ("lmrp_volume", self.lmrp_volume),
+            ("lmrp_ca", self.lmrp_ca),
+            ("lmrp_cda_vertical", self.lmrp_cda_vertical),
+            ("lmrp_cda_lateral", self.lmrp_cda_lateral),
+            ("ufj_stiffness", self.ufj_stiffness),
+            ("lfj_stiffness", self.lfj_stiffness),
+            ("spar_cd", self.spar_cd),
+            ("spar_ca", self.spar_ca),
+            ("spar_ca_end", self.spar_ca_end),
+            ("spar_cd_end", self.spar_cd_end),
+            ("wire_damping", self.wire_damping),
+            ("endstop_d", self.endstop_d),
+            ("guide_damping", self.guide_damping),
+        ];
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(perr(name, format!("= {v} must be finite and ≥ 0")));
+            }
+        }
+        for (name, v) in [
+            ("wave_phase", self.wave_phase),
+            ("ramp_start", self.ramp_start),
+            ("current_surface", self.current_surface),
+            ("z_lfj", self.z_lfj),
+            ("z_top", self.z_top),
+            ("spar_zg", self.spar_zg),
+            ("y0", self.y0),
+        ] {
+            if !v.is_finite() {
+                return Err(perr(name, format!("= {v} must be finite")));
+            }
+        }
+        if self.t_disconnect.is_nan() {
+            return Err(perr("t_disconnect", "is NaN (use +inf for no timed disconnect)"));
+        }
+        if !(self.dt_internal.is_finite() && self.dt_internal >= 0.0) {
+            return Err(perr("dt_internal", format!("= {} must be finite and ≥ 0 (0 = automatic)", self.dt_internal)));
+        }
+        if 2.0 * self.riser_wall >= self.riser_od {
+            return Err(perr("riser_wall", format!("= {} m must be less than half the outer diameter {} m", self.riser_wall, self.riser_od)));
+        }
+        if !(2..=2000).contains(&self.n_segments) {
+            return Err(perr("n_segments", format!("= {} must lie in [2, 2000]", self.n_segments)));
+        }
+        if !(1..=1000).contains(&self.spar_strips) {
+            return Err(perr("spar_strips", format!("= {} must lie in [1, 1000]", self.spar_strips)));
+        }
+        if self.sea == SeaKind::Jonswap && !(1..=5000).contains(&self.n_components) {
+            return Err(perr("n_components", format!("= {} must lie in [1, 5000]", self.n_components)));
+        }
+        if self.sea == SeaKind::Jonswap && self.gamma < 1.0 {
+            return Err(perr("gamma", format!("= {} must be ≥ 1", self.gamma)));
+        }
+        if !(self.z_top > self.z_lfj) {
+            return Err(perr("z_top", format!("= {} m must be above z_lfj = {} m", self.z_top, self.z_lfj)));
+        }
+        if !(self.z_lfj - self.lmrp_height > -self.depth) {
+            return Err(perr("z_lfj", format!("the BOP top z_lfj − lmrp_height = {} m must be above the seabed at −{} m", self.z_lfj - self.lmrp_height, self.depth)));
+        }
+        if !(self.y0 >= 0.0 && self.y0 <= self.stroke) {
+            return Err(perr("y0", format!("= {} m must lie in [0, stroke = {} m]", self.y0, self.stroke)));
+        }
+        let gap = self.z_attachment - self.z_top - (self.closed_length + self.y0);
+        if gap.abs() > 1e-6 {
+            return Err(perr(
+                "z_top",
+                format!(
+                    "the attachment–ring distance z_attachment − z_top = {} m must equal closed_length + y0 = {} m",
+                    self.z_attachment - self.z_top,
+                    self.closed_length + self.y0
+                ),
+            ));
+        }
+        if !(self.z_top < self.z_attachment) {
+            return Err(perr("z_attachment", "must be above the tension ring"));
+        }
+        if !(self.spar_draft < self.depth) {
+            return Err(perr("spar_draft", format!("= {} m must be less than the depth {} m", self.spar_draft, self.depth)));
+        }
+        Ok(())
+    }
+
+    fn riser_props(&self) -> RiserProps {
+        RiserProps {
+            od: self.riser_od,
+            wall: self.riser_wall,
+            e: self.riser_e,
+            density: self.riser_density,
+            rho: self.rho,
+            g: self.g,
+            cd: self.riser_cd,
+            ca: self.riser_ca,
+            cd_axial: self.riser_cd_axial,
+            damping_ratio: self.riser_damping_ratio,
+            bending: true,
+        }
+    }
+
+    fn spar_params(&self) -> SparParams {
+        SparParams {
+            diameter: self.spar_diameter,
+            draft: self.spar_draft,
+            freeboard: self.spar_freeboard,
+            zg: self.spar_zg,
+            kyy: self.spar_kyy,
+            cd: self.spar_cd,
+            ca: self.spar_ca,
+            ca_end: self.spar_ca_end,
+            cd_end: self.spar_cd_end,
+            rho: self.rho,
+            g: self.g,
+            n_strips: self.spar_strips,
+        }
+    }
+}
+
+#[inline]
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+impl RiserPlatform {
+    /// Validate, build, solve the statics at `t_start` (ramps at zero) and start at rest there.
+    pub fn new(p: Params, t_start: f64) -> Result<Self, ParamError> {
+        p.validate()?;
+        if !t_start.is_finite() {
+            return Err(perr("t_start", format!("= {t_start} must be finite")));
+        }
+        let waves = match p.sea {
+            SeaKind::Calm => Waves::calm(p.depth, p.g),
+            SeaKind::Regular => Waves::try_regular(p.wave_height, p.wave_period, p.wave_phase, p.depth, p.g)
+                .map_err(|e| perr("wave_height", e.to_string()))?,
+            SeaKind::Jonswap => Waves::try_jonswap(p.hs, p.tp, p.gamma, p.seed, p.n_components, p.depth, p.g)
+                .map_err(|e| perr("hs", e.to_string()))?,
+        };
+        let current = if p.current_surface == 0.0 { Current::none() } else { Current::linear(p.current_surface, p.depth) };
+        let ramp = Ramp::new(p.ramp_start, p.ramp_duration);
+        let fluid_active = !waves.is_calm() || !current.is_none();
+
+        // riser on its nominal straight geometry
+        let n = p.n_segments;
+        let pos: Vec<[f64; 2]> = (0..=n).map(|i| [0.0, p.z_top - (p.z_top - p.z_lfj) * i as f64 / n as f64]).collect();
+        let mut line = RiserLine::new(p.riser_props(), &pos);
+        let ten = line.set_static_lengths(&pos, p.tension_start);
+        if ten.iter().any(|t| !(*t > 0.0)) {
+            return Err(perr(
+                "tension_start",
+                format!("= {} N does not keep the riser in tension (bottom segment {:.0} N); raise it", p.tension_start, ten[n - 1]),
+            ));
+        }
+        // mooring (top-level rho, g, depth win)
+        let mut mp = p.mooring.clone();
+        mp.rho = p.rho;
+        mp.g = p.g;
+        mp.depth = p.depth;
+        let mut mooring = Mooring::new(mp).map_err(|e| perr("mooring", e.to_string()))?;
+        let (fx_m, fz_m, my_m) = mooring.forces(0.0, 0.0, 0.0).map_err(|e| perr("mooring", e.to_string()))?;
+        // ballast: buoyancy = hull weight + wire tension + mooring pull-down
+        let sp = p.spar_params();
+        let hull_mass = Spar::ballast_mass(&sp, p.tension_start - fz_m);
+        if !(hull_mass > 0.0) {
+            return Err(perr("spar_draft", format!("the hull cannot carry the riser and mooring loads at this draft (ballast mass {hull_mass:.0} kg)")));
+        }
+        let spar = Spar::new(sp, hull_mass).ok_or_else(|| perr("spar_kyy", "singular platform mass matrix"))?;
+        let d0 = p.z_attachment - p.z_top;
+        let l_w0 = unstretched_length(p.wire_ea, d0, p.tension_start);
+
+        // stack properties
+        let riser_steel: f64 = line.w_steel.iter().sum::<f64>() / p.g;
+        let stack_mass = riser_steel + p.lmrp_mass;
+        let riser_sub_weight = p.tension_start - ten[n - 1] + line.w_steel[n]
+            - p.rho * p.g * p.riser_props().area_steel() * 0.5 * line.l_nom[n - 1] * crate::riser::submerged_fraction(pos[n - 1][1], pos[n][1]);
+        let stack_submerged_weight = riser_sub_weight + (p.lmrp_mass - p.rho * p.lmrp_volume) * p.g;
+        let lmrp_m_total = p.lmrp_mass + p.lmrp_ca * p.rho * p.lmrp_volume;
+
+        // time step from the stiffest node (Gershgorin row sums over the node masses), without and
+        // with the end-stop contact spring–damper on the ring
+        let dt_bound = |with_contact: bool| {
+        let mut w2max: f64 = 0.0;
+        let mut zeta: f64 = 0.0;
+        for i in 0..=n {
+            let kl = if i > 0 { line.ea / line.l0[i - 1] } else { 0.0 };
+            let kr = if i < n { line.ea / line.l0[i] } else { 0.0 };
+            let cl = if i > 0 { line.c_ax[i - 1] } else { 0.0 };
+            let cr = if i < n { line.c_ax[i] } else { 0.0 };
+            let mut k = 2.0 * (kl + kr);
+            let mut c = 2.0 * (cl + cr);
+            let mut m = line.m_s[i];
+            if i == 0 {
+                k += p.wire_ea / l_w0 + p.guide_stiffness;
+                c += p.wire_damping + p.guide_damping;
+                if with_contact {
+                    // the end-stop damper is integrated implicitly (see eval_with): only its
+                    // spring enters the explicit bound
+                    k += p.endstop_k;
+                }
+            }
+            if i == n {
+                m += p.lmrp_mass;
+            }
+            let w2 = k / m;
+            if w2 > w2max {
+                w2max = w2;
+                zeta = c / (2.0 * (k * m).sqrt());
+            }
+        }
+        let w = w2max.sqrt();
+        SAFETY * 2.0 / w * ((1.0 + zeta * zeta).sqrt() - zeta)
+        };
+        let dt_auto = dt_bound(false);
+        let dt_contact_auto = dt_bound(true).min(dt_auto);
+
+        let s = State {
+            t: t_start,
+            pos: pos.clone(),
+            vel: vec![[0.0; 2]; n + 1],
+            acc: vec![[0.0; 2]; n + 1],
+            q: [0.0; 3],
+            qd: [0.0; 3],
+            qdd: [0.0; 3],
+            payout: 0.0,
+            latched: true,
+            contacts: ContactCounter::default(),
+            mooring_work: 0.0,
+            f_moor: [fx_m, fz_m, my_m],
+            dist: d0,
+            fluid: FluidGrid::default(),
+            moor: MooringLin::default(),
+            out: Outputs::default(),
+        };
+        let mut m = RiserPlatform {
+            line,
+            spar,
+            mooring,
+            waves,
+            current,
+            ramp,
+            fluid_active,
+            t_start,
+            l_w0,
+            dt_auto,
+            dt_contact_auto,
+            lmrp_m_total,
+            hull_mass,
+            stack_mass,
+            stack_submerged_weight,
+            s,
+            inputs: Inputs::default(),
+            payout_base: 0.0,
+            t_comm: t_start,
+            backup: State::default(),
+            sc: RiserScratch::default(),
+            f: Vec::new(),
+            vpred: Vec::new(),
+            fl_nodes: Vec::new(),
+            fl_strips: Vec::new(),
+            p,
+        };
+        m.ensure_buffers();
+        m.s.fluid.nodes = [vec![FluidPoint::default(); n + 1], vec![FluidPoint::default(); n + 1]];
+        let ns = m.spar.strip_z.len();
+        m.s.fluid.strips = [vec![FluidPoint::default(); ns], vec![FluidPoint::default(); ns]];
+        m.vpred.clone_from(&m.s.vel);
+        m.eval(t_start).map_err(|e| perr("mooring", e.to_string()))?;
+        m.s.out.wave_elevation = 0.0;
+        Ok(m)
+    }
+
+    /// (Re)create the scratch buffers (after deserialisation they are empty).
+    fn ensure_buffers(&mut self) {
+        let n = self.line.n;
+        if self.f.len() != n + 1 {
+            self.sc = self.line.scratch();
+            self.f = vec![[0.0; 2]; n + 1];
+            self.vpred = vec![[0.0; 2]; n + 1];
+            self.fl_nodes = vec![FluidPoint::default(); n + 1];
+            self.fl_strips = vec![FluidPoint::default(); self.spar.strip_z.len()];
+        }
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.p
+    }
+    pub fn hull_mass(&self) -> f64 {
+        self.hull_mass
+    }
+    /// Riser steel + LMRP mass in air [kg].
+    pub fn stack_mass(&self) -> f64 {
+        self.stack_mass
+    }
+    /// Weight in water of riser (submerged part buoyant, internal water free-flooding) + LMRP [N].
+    pub fn stack_submerged_weight(&self) -> f64 {
+        self.stack_submerged_weight
+    }
+    /// Maximum internal step [s] away from end-stop contact (parameter or automatic).
+    pub fn dt_internal(&self) -> f64 {
+        if self.p.dt_internal > 0.0 {
+            self.p.dt_internal
+        } else {
+            self.dt_auto
+        }
+    }
+    /// Maximum internal step [s] in communication steps that may see end-stop contact: the
+    /// automatic contact bound, scaled with `dt_internal` when that is given.
+    pub fn dt_internal_contact(&self) -> f64 {
+        self.dt_internal() * (self.dt_contact_auto / self.dt_auto)
+    }
+    pub fn set_inputs(&mut self, i: Inputs) {
+        self.inputs = i;
+    }
+    pub fn inputs(&self) -> Inputs {
+        self.inputs
+    }
+    pub fn time(&self) -> f64 {
+        self.s.t
+    }
+    /// Linearised heave stiffness of the hull ρ·g·A_wp, total heave mass and pitch restoring
+    /// C55 (diagnostics for the report).
+    pub fn spar(&self) -> &Spar {
+        &self.spar
+    }
+
+    /// Fluid point at (x, z, t): waves × ramp + current × ramp (and the ramp-rate terms).
+    fn fluid_at(&self, x: f64, z: f64, t: f64) -> (FluidPoint, f64) {
+        let r = self.ramp.factor(t);
+        let rd = self.ramp.derivative(t);
+        let k = self.waves.kinematics(x, z, t, self.p.rho);
+        let uc = if z <= 0.0 { self.current.velocity(z) } else { self.current.velocity(0.0) };
+        let u = k.u + uc;
+        (
+            FluidPoint { u: r * u, w: r * k.w, du: r * k.du_dt + rd * u, dw: r * k.dw_dt + rd * k.w },
+            r * k.p_dyn,
+        )
+    }
+
+    fn sample_slot(&mut self, slot: usize, t: f64) {
+        let n = self.line.n;
+        for i in 0..=n {
+            let (fp, _) = self.fluid_at(self.s.pos[i][0], self.s.pos[i][1], t);
+            self.s.fluid.nodes[slot][i] = fp;
+        }
+        let x = self.s.q[0];
+        for k in 0..self.spar.strip_z.len() {
+            let (fp, _) = self.fluid_at(x, self.spar.strip_z[k], t);
+            self.s.fluid.strips[slot][k] = fp;
+        }
+        let (fk, pk) = self.fluid_at(x, self.spar.keel_z(), t);
+        self.s.fluid.keel[slot] = fk;
+        self.s.fluid.p_keel[slot] = pk;
+    }
+
+    fn grid_index(&self, tau: f64) -> i64 {
+        (((tau - self.t_start) / self.p.fluid_dt) + 1e-9).floor() as i64
+    }
+
+    /// Update the fluid samples for time tau and interpolate into the work buffers.
+    fn update_fluid(&mut self, tau: f64) -> (FluidPoint, f64) {
+        let k = self.grid_index(tau);
+        if self.s.fluid.k != Some(k) {
+            let t0 = self.t_start + k as f64 * self.p.fluid_dt;
+            let t1 = t0 + self.p.fluid_dt;
+            if self.s.fluid.k == Some(k - 1) {
+                self.s.fluid.nodes.swap(0, 1);
+                self.s.fluid.strips.swap(0, 1);
+                self.s.fluid.keel.swap(0, 1);
+                self.s.fluid.p_keel.swap(0, 1);
+            } else {
+                self.sample_slot(0, t0);
+            }
+            self.sample_slot(1, t1);
+            self.s.fluid.k = Some(k);
+        }
+        let t0 = self.t_start + k as f64 * self.p.fluid_dt;
+        let s = ((tau - t0) / self.p.fluid_dt).clamp(0.0, 1.0);
+        let fg = &self.s.fluid;
+        for i in 0..self.fl_nodes.len() {
+            self.fl_nodes[i] = FluidPoint::lerp(&fg.nodes[0][i], &fg.nodes[1][i], s);
+        }
+        for i in 0..self.fl_strips.len() {
+            self.fl_strips[i] = FluidPoint::lerp(&fg.strips[0][i], &fg.strips[1][i], s);
+        }
+        (FluidPoint::lerp(&fg.keel[0], &fg.keel[1], s), fg.p_keel[0] + s * (fg.p_keel[1] - fg.p_keel[0]))
+    }
+
+    /// Re-solve the mooring and its stiffness when tau enters a new grid interval.
+    fn update_mooring(&mut self, tau: f64) -> Result<(), StepError> {
+        let k = self.grid_index(tau);
+        if self.s.moor.k == Some(k) {
+            return Ok(());
+        }
+        let q = self.s.q;
+        let merr = |e: crate::mooring::MooringError| StepError::Mooring { t: tau, message: e.to_string() };
+        let f0 = self.mooring.forces(q[0], q[1], q[2]).map_err(merr)?;
+        let f0 = [f0.0, f0.1, f0.2];
+        let steps = [1e-3, 1e-3, 1e-5];
+        let mut jac = [[0.0; 3]; 3];
+        for j in 0..3 {
+            let mut qp = q;
+            qp[j] += steps[j];
+            let fp = self.mooring.forces(qp[0], qp[1], qp[2]).map_err(merr)?;
+            let fp = [fp.0, fp.1, fp.2];
+            for i in 0..3 {
+                jac[i][j] = (fp[i] - f0[i]) / steps[j];
+            }
+        }
+        // leave the warm start at the expansion point
+        let _ = self.mooring.forces(q[0], q[1], q[2]);
+        self.s.moor = MooringLin { k: Some(k), q0: q, f0, jac };
+        Ok(())
+    }
+
+    fn payout_at(&self, tau: f64) -> f64 {
+        self.payout_base + self.inputs.payout_rate * (tau - self.t_comm)
+    }
+
+    /// One force evaluation at time tau on (pos, vpred, q, qd_pred = vpred-consistent): fills the
+    /// accelerations, the stored outputs and counts end-stop contacts.
+    /// `hdt` is half the internal step (0 = explicit evaluation): the end-stop damper then uses
+    /// the ring velocity at the end of the step (linearly implicit), which removes its stiff
+    /// damping from the stability bound.
+    fn eval_with(&mut self, tau: f64, qd: [f64; 3], hdt: f64) -> Result<(), StepError> {
+        let n = self.line.n;
+        let a_old0 = self.s.acc[0];
+        let (keel, p_keel) = if self.fluid_active { self.update_fluid(tau) } else { (FluidPoint::default(), 0.0) };
+        self.update_mooring(tau)?;
+        let p = &self.p;
+        let fluid = if self.fluid_active { Some(&self.fl_nodes[..]) } else { None };
+        self.line.forces(&self.s.pos, &self.vpred, fluid, &mut self.sc, &mut self.f);
+        let q = self.s.q;
+        let (sn, cs) = q[2].sin_cos();
+        let a = [sn, cs]; // platform axis (up)
+        let nrm = [cs, -sn]; // normal, = ∂a/∂θ
+        // flex joints
+        let g_ufj = self.line.add_flex_joint(&mut self.sc, 0, p.ufj_stiffness, a);
+        let mut my_plat = dot(g_ufj, nrm);
+        if self.s.latched {
+            self.line.add_flex_joint(&mut self.sc, n - 1, p.lfj_stiffness, [0.0, 1.0]);
+        }
+        self.line.scatter(&self.sc, &mut self.f);
+
+        // wire and end stop between the attachment and the ring (node 0)
+        let r_ref = [q[0], q[1]];
+        let v_ref = [qd[0], qd[1]];
+        let r_att = [r_ref[0] + p.z_attachment * a[0], r_ref[1] + p.z_attachment * a[1]];
+        let v_att = [v_ref[0] + p.z_attachment * qd[2] * nrm[0], v_ref[1] + p.z_attachment * qd[2] * nrm[1]];
+        let p0 = self.s.pos[0];
+        let v0 = self.vpred[0];
+        let dv = [r_att[0] - p0[0], r_att[1] - p0[1]];
+        let d = (dv[0] * dv[0] + dv[1] * dv[1]).sqrt();
+        let u = [dv[0] / d, dv[1] / d];
+        let vrel = [v_att[0] - v0[0], v_att[1] - v0[1]];
+        let d_dot = dot(vrel, u);
+        let payout = self.payout_at(tau);
+        let l_w = self.l_w0 + payout;
+        let t_w = match p.coupling {
+            CouplingMode::PayoutRate => wire_tension(p.wire_ea, p.wire_damping, d, d_dot, l_w, self.inputs.payout_rate),
+            CouplingMode::Force => self.inputs.wire_force.max(0.0),
+        };
+        let mut f_es = endstop_force(p.endstop_k, p.endstop_d, p.closed_length, d, d_dot);
+        self.s.contacts.update(f_es > 0.0);
+        let net = t_w - f_es; // along u on the ring, −u on the platform at the attachment
+        self.f[0][0] += net * u[0];
+        self.f[0][1] += net * u[1];
+        let f_att = [-net * u[0], -net * u[1]];
+        let r_a = [p.z_attachment * a[0], p.z_attachment * a[1]];
+        let mut f_plat = [f_att[0], f_att[1], 0.0];
+        my_plat += r_a[1] * f_att[0] - r_a[0] * f_att[1];
+        // lateral guide of the ring on the platform axis
+        let rel = [p0[0] - r_ref[0], p0[1] - r_ref[1]];
+        let s_ax = dot(rel, a);
+        let e = dot(rel, nrm);
+        let e_dot = dot([v0[0] - v_ref[0], v0[1] - v_ref[1]], nrm) - s_ax * qd[2];
+        let fg = p.guide_stiffness * e + p.guide_damping * e_dot;
+        self.f[0][0] -= fg * nrm[0];
+        self.f[0][1] -= fg * nrm[1];
+        f_plat[0] += fg * nrm[0];
+        f_plat[1] += fg * nrm[1];
+        my_plat += s_ax * fg;
+
+        // bottom node: latched or LMRP free
+        let connector;
+        if self.s.latched {
+            connector = self.f[n][1] + (p.rho * p.lmrp_volume - p.lmrp_mass) * p.g;
+        } else {
+            connector = 0.0;
+            let fl = if self.fluid_active { self.fl_nodes[n] } else { FluidPoint::default() };
+            let vb = self.vpred[n];
+            let (ur, wr) = (fl.u - vb[0], fl.w - vb[1]);
+            let c_fk = (1.0 + p.lmrp_ca) * p.rho * p.lmrp_volume;
+            self.f[n][0] += c_fk * fl.du + 0.5 * p.rho * p.lmrp_cda_lateral * ur.abs() * ur;
+            self.f[n][1] += (p.rho * p.lmrp_volume - p.lmrp_mass) * p.g + c_fk * fl.dw + 0.5 * p.rho * p.lmrp_cda_vertical * wr.abs() * wr;
+        }
+        for i in 0..=n {
+            self.s.acc[i] = self.line.accel(i, self.f[i], self.sc.tau[i], if i == n { self.lmrp_m_total } else { 0.0 });
+        }
+        if self.s.latched {
+            self.s.acc[n] = [0.0, 0.0];
+        }
+        // linearly implicit end-stop damper on the ring: with a0 the ring acceleration,
+        // F_es = F_es,pred + c·hdt·(a0_new − a0_old)·u and a0_new = a0_pred − ΔF·A·u
+        if f_es > 0.0 && hdt > 0.0 && p.endstop_d > 0.0 {
+            let au = self.line.accel(0, u, self.sc.tau[0], 0.0);
+            let beta = dot(u, au);
+            let ch = p.endstop_d * hdt;
+            let a_pred_u = dot(self.s.acc[0], u);
+            let a_old_u = dot(a_old0, u);
+            let a_new_u = (a_pred_u + beta * ch * a_old_u) / (1.0 + beta * ch);
+            let df = (ch * (a_new_u - a_old_u)).max(-f_es);
+            f_es += df;
+            self.s.acc[0][0] -= df * au[0];
+            self.s.acc[0][1] -= df * au[1];
+            f_plat[0] += df * u[0];
+            f_plat[1] += df * u[1];
+            my_plat += r_a[1] * df * u[0] - r_a[0] * df * u[1];
+        }
+
+        // platform
+        let strips = if self.fluid_active { Some(&self.fl_strips[..]) } else { None };
+        let fh = self.spar.forces(q, qd, strips, keel, p_keel);
+        let fm = self.s.moor.force(&q);
+        self.s.f_moor = fm;
+        let ftot = [fh[0] + fm[0] + f_plat[0], fh[1] + fm[1] + f_plat[1], fh[2] + fm[2] + f_plat[2] + my_plat];
+        self.s.qdd = self.spar.accel(ftot);
+
+        // outputs depending on forces
+        let qdd = self.s.qdd;
+        let a_att = [
+            qdd[0] + p.z_attachment * (qdd[2] * nrm[0] - qd[2] * qd[2] * a[0]),
+            qdd[1] + p.z_attachment * (qdd[2] * nrm[1] - qd[2] * qd[2] * a[1]),
+        ];
+        let a0 = self.s.acc[0];
+        let arel = [a_att[0] - a0[0], a_att[1] - a0[1]];
+        let vr2 = dot(vrel, vrel);
+        let o = &mut self.s.out;
+        o.winch_tension = t_w;
+        o.winch_velocity = d_dot;
+        o.winch_accel = dot(arel, u) + (vr2 - d_dot * d_dot) / d;
+        o.platform_accel_z = a_att[1];
+        o.riser_top_tension = self.sc.tension[0];
+        o.endstop_force = f_es;
+        o.connector_force = connector;
+        o.winch_payout = payout;
+        self.s.dist = d;
+        Ok(())
+    }
+
+    fn eval(&mut self, tau: f64) -> Result<(), StepError> {
+        let qd = self.s.qd;
+        self.eval_with(tau, qd, 0.0)
+    }
+
+    fn check_finite(&self) -> Result<(), String> {
+        let big = 1e5;
+        for (i, (p, v)) in self.s.pos.iter().zip(self.s.vel.iter()).enumerate() {
+            if !(p[0].abs() < big && p[1].abs() < big && v[0].abs() < big && v[1].abs() < big) {
+                return Err(format!("riser node {i} at ({}, {}) m moving at ({}, {}) m/s", p[0], p[1], v[0], v[1]));
+            }
+        }
+        for j in 0..3 {
+            if !(self.s.q[j].abs() < big && self.s.qd[j].abs() < big) {
+                return Err(format!("platform coordinate {j} = {} with rate {}", self.s.q[j], self.s.qd[j]));
+            }
+        }
+        if !self.s.out.winch_tension.is_finite() {
+            return Err("wire tension".into());
+        }
+        Ok(())
+    }
+
+    /// Advance from the communication point t (trusted as the current time) to t + h.
+    /// A non-finite input or step size, or a blown-up state, returns Err with the state unchanged.
+    pub fn step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+        if !(t.is_finite() && h.is_finite() && h > 0.0) {
+            return Err(StepError::InvalidStep { t, h });
+        }
+        for (name, v) in [("payout_rate", self.inputs.payout_rate), ("payout", self.inputs.payout), ("wire_force", self.inputs.wire_force)] {
+            if !v.is_finite() {
+                return Err(StepError::NonFiniteInput { name: name.into(), value: v });
+            }
+        }
+        self.ensure_buffers();
+        self.backup.copy_from(&self.s);
+        let (pb, tc) = (self.payout_base, self.t_comm);
+        let r = self.step_inner(t, h);
+        let r = r.and_then(|_| self.check_finite().map_err(|what| StepError::Diverged { t: t + h, what }));
+        if r.is_err() {
+            std::mem::swap(&mut self.s, &mut self.backup);
+            self.payout_base = pb;
+            self.t_comm = tc;
+        }
+        r
+    }
+
+    fn step_inner(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+        // the end-stop contact is stiffer: use its step when the ring may reach the stop within
+        // this communication step (twice the distance covered at the present rate and
+        // acceleration, plus 1 mm)
+        let gap = self.s.dist - self.p.closed_length;
+        let reach = 2.0 * (self.s.out.winch_velocity.abs() * h + 0.5 * self.s.out.winch_accel.abs() * h * h) + 1e-3;
+        let near = self.s.contacts.in_contact || gap < reach;
+        let dt_max = if near { self.dt_internal_contact() } else { self.dt_internal() };
+        let n_sub = ((h / dt_max) - 1e-9).ceil().max(1.0) as usize;
+        let dt = h / n_sub as f64;
+        let n = self.line.n;
+        self.s.t = t;
+        self.t_comm = t;
+        self.payout_base = match self.p.payout_mode {
+            PayoutMode::Rate => self.s.payout,
+            PayoutMode::DriftFree => self.inputs.payout,
+        };
+        if self.p.payout_mode == PayoutMode::DriftFree && self.p.coupling == CouplingMode::PayoutRate {
+            // the wire length may jump at the communication point: refresh the accelerations
+            self.vpred.clone_from(&self.s.vel);
+            self.eval(t)?;
+        }
+        for k in 0..n_sub {
+            let tau0 = t + k as f64 * dt;
+            let tau1 = if k + 1 == n_sub { t + h } else { t + (k + 1) as f64 * dt };
+            if self.s.latched && (self.inputs.disconnect || tau0 + 1e-9 >= self.p.t_disconnect) {
+                self.s.latched = false;
+                self.vpred.clone_from(&self.s.vel);
+                self.eval(tau0)?;
+            }
+            let hdt = 0.5 * dt;
+            for i in 0..=n {
+                let a = self.s.acc[i];
+                let v = &mut self.s.vel[i];
+                v[0] += hdt * a[0];
+                v[1] += hdt * a[1];
+                let pp = &mut self.s.pos[i];
+                pp[0] += dt * v[0];
+                pp[1] += dt * v[1];
+                self.vpred[i] = [v[0] + hdt * a[0], v[1] + hdt * a[1]];
+            }
+            let q_old = self.s.q;
+            let f_old = self.s.f_moor;
+            let mut qd_pred = [0.0; 3];
+            for j in 0..3 {
+                self.s.qd[j] += hdt * self.s.qdd[j];
+                self.s.q[j] += dt * self.s.qd[j];
+                qd_pred[j] = self.s.qd[j] + hdt * self.s.qdd[j];
+            }
+            self.eval_with(tau1, qd_pred, hdt)?;
+            for j in 0..3 {
+                self.s.mooring_work += 0.5 * (f_old[j] + self.s.f_moor[j]) * (self.s.q[j] - q_old[j]);
+                self.s.qd[j] += hdt * self.s.qdd[j];
+            }
+            for i in 0..=n {
+                let a = self.s.acc[i];
+                let v = &mut self.s.vel[i];
+                v[0] += hdt * a[0];
+                v[1] += hdt * a[1];
+            }
+            if self.s.latched {
+                self.s.vel[n] = [0.0, 0.0];
+            }
+        }
+        self.s.payout = self.payout_base + self.inputs.payout_rate * h;
+        self.s.t = t + h;
+        let x = self.s.q[0];
+        self.s.out.wave_elevation = self.ramp.factor(t + h) * self.waves.elevation(x, t + h);
+        Ok(())
+    }
+
+    pub fn outputs(&self) -> Outputs {
+        let mut o = self.s.out;
+        let n = self.line.n;
+        o.platform_surge = self.s.q[0];
+        o.platform_heave = self.s.q[1];
+        o.platform_pitch = self.s.q[2];
+        o.lmrp_x = self.s.pos[n][0];
+        o.lmrp_z = self.s.pos[n][1];
+        o.lmrp_vz = self.s.vel[n][1];
+        o.lmrp_clearance = self.s.pos[n][1] - self.p.z_lfj;
+        o.endstop_contacts = self.s.contacts.count;
+        o.disconnected = !self.s.latched;
+        // angles: top segment (pointing up) against the platform axis; bottom segment against vertical
+        let (p0, p1) = (self.s.pos[0], self.s.pos[1]);
+        let up = [p0[0] - p1[0], p0[1] - p1[1]];
+        let th = self.s.q[2];
+        let ax = [th.sin(), th.cos()];
+        o.ufj_angle = (ax[1] * up[0] - ax[0] * up[1]).atan2(dot(ax, up));
+        let (pb1, pb) = (self.s.pos[n - 1], self.s.pos[n]);
+        o.lfj_angle = (pb1[0] - pb[0]).atan2(pb1[1] - pb[1]);
+        o
+    }
+
+    /// Mechanical energy [J]: kinetic (riser with added mass, LMRP, platform with added mass) +
+    /// potentials (riser axial/bending/weight/hydrostatics, flex joints, wire, end stop, guide,
+    /// LMRP weight and buoyancy, platform hydrostatics) − work done by the mooring since the start.
+    pub fn energy(&self) -> f64 {
+        let p = &self.p;
+        let n = self.line.n;
+        let mut sc = self.line.scratch();
+        let mut f = vec![[0.0; 2]; n + 1];
+        self.line.forces(&self.s.pos, &self.s.vel, None, &mut sc, &mut f);
+        let mut e = self.line.potential(&self.s.pos, &sc);
+        for i in 0..=n {
+            e += self.line.kinetic(i, self.s.vel[i], sc.tau[i], if i == n { self.lmrp_m_total } else { 0.0 });
+        }
+        e += (p.lmrp_mass - p.rho * p.lmrp_volume) * p.g * self.s.pos[n][1];
+        let q = self.s.q;
+        let a = [q[2].sin(), q[2].cos()];
+        let t0 = sc.t[0];
+        e += p.ufj_stiffness * (1.0 + dot(t0, a));
+        if self.s.latched {
+            e += p.lfj_stiffness * (1.0 + sc.t[n - 1][1]);
+        }
+        let r_att = [q[0] + p.z_attachment * a[0], q[1] + p.z_attachment * a[1]];
+        let p0 = self.s.pos[0];
+        let d = ((r_att[0] - p0[0]).powi(2) + (r_att[1] - p0[1]).powi(2)).sqrt();
+        if p.coupling == CouplingMode::PayoutRate {
+            e += wire_energy(p.wire_ea, d, self.l_w0 + self.s.payout);
+        }
+        e += endstop_energy(p.endstop_k, p.closed_length, d);
+        let rel = [p0[0] - q[0], p0[1] - q[1]];
+        let ee = rel[0] * a[1] - rel[1] * a[0];
+        e += 0.5 * p.guide_stiffness * ee * ee;
+        e += self.spar.kinetic(self.s.qd) + self.spar.potential(q);
+        e -= self.s.mooring_work;
+        e
+    }
+}
