@@ -741,6 +741,29 @@ impl Mooring {
         Ok((l.force[0], l.force[2], l.moment[1]))
     }
 
+    /// Linearised stiffness K = −∂(fx, fz, my)/∂(x, z, θ) at (x, z, θ) by central differences
+    /// (steps 1 cm, 1 cm, 10⁻⁴ rad: truncation ≈ 10⁻⁶ relative, rounding ≈ 10⁻⁸), for statics and
+    /// linear analyses. Symmetric to that accuracy (the spread is conservative). Ends with an
+    /// evaluation at (x, z, θ), so [`Mooring::line_tensions`] refer to that point.
+    pub fn stiffness(&mut self, x: f64, z: f64, theta: f64) -> Result<[[f64; 3]; 3], MooringError> {
+        let steps = [1e-2, 1e-2, 1e-4];
+        let q0 = [x, z, theta];
+        let mut k = [[0.0; 3]; 3];
+        for j in 0..3 {
+            let (mut qp, mut qm) = (q0, q0);
+            qp[j] += steps[j];
+            qm[j] -= steps[j];
+            let fp = self.forces(qp[0], qp[1], qp[2])?;
+            let fm = self.forces(qm[0], qm[1], qm[2])?;
+            let (fp, fm) = ([fp.0, fp.1, fp.2], [fm.0, fm.1, fm.2]);
+            for i in 0..3 {
+                k[i][j] = -(fp[i] - fm[i]) / (2.0 * steps[j]);
+            }
+        }
+        self.forces(x, z, theta)?;
+        Ok(k)
+    }
+
     /// Last solved fairlead tensions (H, V) [N] per line (H towards the anchor, V downwards).
     pub fn line_tensions(&self) -> Vec<(f64, f64)> {
         self.tensions.clone()
@@ -887,8 +910,9 @@ mod tests {
     /// Hanging limits. Slack: a line hanging straight down from the fairlead with the surplus on
     /// the seabed has H = 0 and V = w·s with s + w·s²/(2EA) = Z (self-weight stretch), for any
     /// X ≤ L − s. Taut vertical (X = 0, Z > L): V = EA·(Z − L)/L + wL/2. Nearly vertical taut
-    /// (X = 10⁻⁴·L, tension ≥ 0.8·V along the whole line so it is a taut string): V changes by
-    /// O((X/L)²) = 10⁻⁸ relative, so V agrees to 10⁻⁶.
+    /// (X = 10⁻⁴·L, tension ≥ 0.8·V along the whole line, so a taut elastic string): the chord
+    /// grows by X²/(2Z), which adds ΔV ≈ EA/L·X²/(2Z), i.e. ΔV/V ≈ 4.5·10⁻⁷ here; asserted
+    /// within a factor 2 of that estimate (the sag correction is of order wL/V ≈ 0.2).
     #[test]
     fn hanging_limits() {
         let p = LineProps {
@@ -913,8 +937,14 @@ mod tests {
         let (h, v) = CatenaryLine::new(p.clone()).solve(0.0, zt).unwrap();
         assert_eq!(h, 0.0);
         assert!((v / vt - 1.0).abs() < 1e-12);
-        let (h, v) = CatenaryLine::new(p.clone()).solve(1e-4 * p.length, zt).unwrap();
-        assert!(h > 0.0 && (v / vt - 1.0).abs() < 1e-6, "H = {h}, V = {v} vs {vt}");
+        let xs = 1e-4 * p.length;
+        let (h, v) = CatenaryLine::new(p.clone()).solve(xs, zt).unwrap();
+        let pred = p.ea / p.length * xs * xs / (2.0 * zt) / vt;
+        let rel = v / vt - 1.0;
+        assert!(
+            h > 0.0 && rel > 0.5 * pred && rel < 2.0 * pred,
+            "H = {h}, ΔV/V = {rel:e} vs {pred:e}"
+        );
     }
 
     /// The tension map is conservative: (H, V) = ∇E(X, Z) for the line's energy, so
@@ -1076,9 +1106,11 @@ mod tests {
     /// Restoring: surge +x gives fx < 0 (and −x gives fx > 0) and heave up pulls harder down.
     /// The quasi-static spread is conservative, so its stiffness matrix K = −∂(fx, fz, my)/
     /// ∂(x, z, θ) is symmetric; this holds only if my is the generalised force conjugate to θ,
-    /// which checks the moment's sign convention and lever arms. Central differences (δx = δz =
-    /// 1 cm, δθ = 10⁻⁴): truncation ≈ (δ/ℓ)² ≈ 10⁻⁶ of the entries, so 10⁻³ relative to the
-    /// row-column scale √(K_ii·K_jj).
+    /// which checks the moment's sign convention and lever arms. `Mooring::stiffness` uses
+    /// central differences (δx = δz = 1 cm, δθ = 10⁻⁴): truncation ≈ (δ/ℓ)² ≈ 10⁻⁶ of the
+    /// entries; the solver's span tolerance 10⁻¹⁰·L = 44 nm adds force noise ≈ K·44 nm, i.e.
+    /// ≈ 44 nm/(2δ) ≈ 2·10⁻⁶ relative; so 10⁻⁴ relative to √(K_ii·K_jj) leaves a wide margin
+    /// while a wrong sign or lever arm in my (an error of order 1) cannot pass.
     #[test]
     fn spread_restoring_and_symmetric_stiffness() {
         let mut m = Mooring::new(MooringParams::default()).unwrap();
@@ -1089,26 +1121,13 @@ mod tests {
         let (_, fz_up, _) = m.forces(0.0, 1.0, 0.0).unwrap();
         assert!(fz_up < fz0);
         for &q0 in &[[0.0, 0.0, 0.0], [8.0, 0.5, 0.02]] {
-            let steps = [1e-2, 1e-2, 1e-4];
-            let mut k = [[0.0; 3]; 3];
-            for j in 0..3 {
-                let mut qp = q0;
-                let mut qm = q0;
-                qp[j] += steps[j];
-                qm[j] -= steps[j];
-                let fp = m.forces(qp[0], qp[1], qp[2]).unwrap();
-                let fm = m.forces(qm[0], qm[1], qm[2]).unwrap();
-                let (fp, fm) = ([fp.0, fp.1, fp.2], [fm.0, fm.1, fm.2]);
-                for i in 0..3 {
-                    k[i][j] = -(fp[i] - fm[i]) / (2.0 * steps[j]);
-                }
-            }
+            let k = m.stiffness(q0[0], q0[1], q0[2]).unwrap();
             for i in 0..3 {
                 assert!(k[i][i] > 0.0, "K[{i}][{i}] = {} at {q0:?}", k[i][i]);
                 for j in 0..i {
                     let scale = (k[i][i] * k[j][j]).sqrt();
                     assert!(
-                        (k[i][j] - k[j][i]).abs() < 1e-3 * scale,
+                        (k[i][j] - k[j][i]).abs() < 1e-4 * scale,
                         "K[{i}][{j}] = {} vs K[{j}][{i}] = {} at {q0:?}",
                         k[i][j],
                         k[j][i]
