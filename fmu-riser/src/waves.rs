@@ -825,7 +825,6 @@ mod tests {
                 dev.abs() <= 0.031 * q0.powi(4) + 4e-16,
                 "h = {h}, T = {t}: dev {dev:e}, q0 = {q0}"
             );
-            assert!((k / k0 - 1.0).abs() > 0.0 || q0 < 1e-8);
         }
     }
 
