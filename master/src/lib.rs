@@ -7,3 +7,5 @@
 
 pub mod algorithm;
 pub mod import;
+pub mod output;
+pub mod system;

@@ -1,0 +1,641 @@
+//! SSP 1.0 system files: `.ssd` (SystemStructureDescription), `.ssv` parameter sets, and
+//! `.ssp` archives (zip with `SystemStructure.ssd` and `resources/`).
+//!
+//! Only a flat system of FMU components is supported (no nested systems, no signal
+//! dictionaries, no parameter mappings). Master settings are read from an
+//! `ssc:Annotation type="org.riser-cosim.master"` so that other SSP tools ignore them:
+//!
+//! ```xml
+//! <ssd:Annotations>
+//!   <ssc:Annotation type="org.riser-cosim.master">
+//!     <cosim:Master xmlns:cosim="urn:org.riser-cosim:master" scheme="gauss-seidel"
+//!         order="riser tensioner" extrapolation="0" step="0.001">
+//!       <cosim:ConsistencyCheck a="riser.winch.tension" b="tensioner.cylinder.force_start"
+//!           relativeTolerance="0.005" fix="..."/>
+//!       <cosim:PowerBond name="rod" forceOutput="riser.winch.tension"
+//!           forceInput="tensioner.rod.force" velocityOutput="tensioner.piston.velocity"
+//!           velocityInput="riser.winch.payout_rate"/>
+//!     </cosim:Master>
+//!   </ssc:Annotation>
+//! </ssd:Annotations>
+//! ```
+
+use crate::algorithm::{Link, Value, VarRef, VarType};
+use crate::import::{self, Fmu, ImportError, Instance};
+use fmi2::description::{Causality, ScalarVariable, VarKind};
+use fmi2::xml::Element;
+use std::path::{Path, PathBuf};
+
+/// The annotation type of this master's settings.
+pub const ANNOTATION_TYPE: &str = "org.riser-cosim.master";
+pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+
+/// A user's mistake in a system file or on the command line.
+#[derive(Debug, thiserror::Error)]
+pub enum SystemError {
+    #[error("{}: {message}", file.display())]
+    File { file: PathBuf, message: String },
+    #[error(transparent)]
+    Import(#[from] ImportError),
+    #[error("{}: {message}", file.display())]
+    Check { file: PathBuf, message: String },
+}
+
+fn file_err(file: &Path, message: impl Into<String>) -> SystemError {
+    SystemError::File { file: file.to_path_buf(), message: message.into() }
+}
+
+/// A parameter value from a parameter set (or `--set`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParameterValue {
+    /// Variable name inside the component.
+    pub name: String,
+    pub value: Value,
+    pub unit: Option<String>,
+    /// Where it came from (file or "--set").
+    pub origin: String,
+}
+
+/// A connector declared in the system file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConnectorDef {
+    pub name: String,
+    pub kind: String,
+    pub ty: Option<VarType>,
+    pub unit: Option<String>,
+}
+
+/// A component (FMU instance).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ComponentDef {
+    pub name: String,
+    /// The FMU path as written.
+    pub source: String,
+    /// The FMU path resolved against the system file's directory.
+    pub path: PathBuf,
+    pub connectors: Vec<ConnectorDef>,
+    pub parameters: Vec<ParameterValue>,
+}
+
+/// A connection as written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConnectionDef {
+    pub start_element: String,
+    pub start_connector: String,
+    pub end_element: String,
+    pub end_connector: String,
+}
+
+impl ConnectionDef {
+    pub fn describe(&self) -> String {
+        format!("{}.{} → {}.{}", self.start_element, self.start_connector, self.end_element, self.end_connector)
+    }
+}
+
+/// Static consistency check between two values after initialization.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConsistencyCheck {
+    pub a: String,
+    pub b: String,
+    pub relative_tolerance: f64,
+    /// What to change when they differ (shown to the user).
+    pub fix: String,
+}
+
+/// A force–velocity power bond for the energy residual.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BondDef {
+    pub name: String,
+    pub force_output: String,
+    pub force_input: String,
+    pub velocity_output: String,
+    pub velocity_input: String,
+}
+
+/// Master settings from the annotation.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MasterSettings {
+    pub scheme: Option<String>,
+    pub order: Vec<String>,
+    pub extrapolation: Option<u32>,
+    pub step: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub max_iterations: Option<u32>,
+    pub acceleration: Option<String>,
+    pub checks: Vec<ConsistencyCheck>,
+    pub bonds: Vec<BondDef>,
+}
+
+/// A parsed system file.
+#[derive(Debug)]
+pub struct SystemFile {
+    pub path: PathBuf,
+    pub name: String,
+    pub components: Vec<ComponentDef>,
+    pub connections: Vec<ConnectionDef>,
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub settings: MasterSettings,
+    /// Unpack directory of an .ssp (kept alive while the system is used).
+    pub _unpacked: Option<import::tempdir::TempDir>,
+}
+
+fn parse_f64(file: &Path, what: &str, s: &str) -> Result<f64, SystemError> {
+    s.trim().parse::<f64>().map_err(|_| file_err(file, format!("{what} = '{s}' is not a number")))
+}
+
+fn parse_value(file: &Path, param: &str, el: &Element) -> Result<(Value, Option<String>), SystemError> {
+    let val = el.get("value").ok_or_else(|| file_err(file, format!("parameter '{param}': <{}> has no value attribute", el.name)))?;
+    let unit = el.get("unit").map(str::to_string);
+    let v = match el.local_name() {
+        "Real" => Value::Real(parse_f64(file, &format!("parameter '{param}'"), val)?),
+        "Integer" | "Enumeration" => Value::Integer(
+            val.trim().parse::<i32>().map_err(|_| file_err(file, format!("parameter '{param}' = '{val}' is not an integer")))?,
+        ),
+        "Boolean" => Value::Boolean(match val.trim() {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => return Err(file_err(file, format!("parameter '{param}' = '{val}' is not a boolean (true/false)"))),
+        }),
+        "String" => Value::String(val.to_string()),
+        other => return Err(file_err(file, format!("parameter '{param}': unsupported value type <{other}>"))),
+    };
+    Ok((v, unit))
+}
+
+/// Reads an `ssv:ParameterSet` element into values (names as written).
+fn read_parameter_set(file: &Path, set: &Element) -> Result<Vec<ParameterValue>, SystemError> {
+    if set.local_name() != "ParameterSet" {
+        return Err(file_err(file, format!("expected <ssv:ParameterSet>, found <{}>", set.name)));
+    }
+    let mut out = Vec::new();
+    if let Some(params) = set.first("Parameters") {
+        for p in params.children_named("Parameter") {
+            let name = p.get("name").ok_or_else(|| file_err(file, "<ssv:Parameter> without a name"))?.to_string();
+            let typed = p
+                .children
+                .iter()
+                .find(|c| matches!(c.local_name(), "Real" | "Integer" | "Boolean" | "String" | "Enumeration"))
+                .ok_or_else(|| file_err(file, format!("parameter '{name}' has no value element (<ssv:Real value=…/> etc.)")))?;
+            let (value, unit) = parse_value(file, &name, typed)?;
+            out.push(ParameterValue { name, value, unit, origin: file.display().to_string() });
+        }
+    }
+    Ok(out)
+}
+
+/// Reads the parameter bindings under `el` (component or system level).
+fn read_bindings(file: &Path, base: &Path, el: &Element) -> Result<Vec<ParameterValue>, SystemError> {
+    let mut out = Vec::new();
+    if let Some(bs) = el.first("ParameterBindings") {
+        for b in bs.children_named("ParameterBinding") {
+            let prefix = b.get("prefix").unwrap_or("").to_string();
+            let mut vals = if let Some(src) = b.get("source") {
+                let p = base.join(src);
+                let text = std::fs::read_to_string(&p).map_err(|e| {
+                    file_err(file, format!("parameter binding source '{src}' cannot be read ({e}); the path is relative to the system file"))
+                })?;
+                let root = Element::parse(&text).map_err(|e| file_err(&p, format!("not valid XML: {e}")))?;
+                read_parameter_set(&p, &root)?
+            } else if let Some(pv) = b.first("ParameterValues") {
+                match pv.first("ParameterSet") {
+                    Some(set) => read_parameter_set(file, set)?,
+                    None => Vec::new(),
+                }
+            } else {
+                Vec::new()
+            };
+            if !prefix.is_empty() {
+                for v in vals.iter_mut() {
+                    if let Some(stripped) = v.name.strip_prefix(&prefix) {
+                        v.name = stripped.to_string();
+                    }
+                }
+            }
+            out.extend(vals);
+        }
+    }
+    Ok(out)
+}
+
+fn parse_type(el: &Element) -> (Option<VarType>, Option<String>) {
+    for c in &el.children {
+        let t = match c.local_name() {
+            "Real" => VarType::Real,
+            "Integer" | "Enumeration" => VarType::Integer,
+            "Boolean" => VarType::Boolean,
+            "String" => VarType::String,
+            _ => continue,
+        };
+        return (Some(t), c.get("unit").map(str::to_string));
+    }
+    (None, None)
+}
+
+impl SystemFile {
+    /// Reads an `.ssd` file, or an `.ssp` archive (unpacked safely to a temporary directory).
+    pub fn load(path: &Path) -> Result<SystemFile, SystemError> {
+        let is_ssp = path.extension().map(|e| e.eq_ignore_ascii_case("ssp")).unwrap_or(false);
+        if is_ssp {
+            let dir = import::tempdir::TempDir::new("cosim-ssp")
+                .map_err(|e| file_err(path, format!("cannot create a temporary directory: {e}")))?;
+            import::unpack::unpack(path, dir.path(), import::unpack::Limits::default())?;
+            let ssd = dir.path().join("SystemStructure.ssd");
+            if !ssd.is_file() {
+                return Err(file_err(path, "the .ssp archive has no SystemStructure.ssd at its root"));
+            }
+            let text = std::fs::read_to_string(&ssd).map_err(|e| file_err(path, e.to_string()))?;
+            let mut sys = Self::parse(path, dir.path(), &text)?;
+            sys._unpacked = Some(dir);
+            Ok(sys)
+        } else {
+            let text = std::fs::read_to_string(path).map_err(|e| file_err(path, format!("cannot read the system file: {e}")))?;
+            let base = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+            Self::parse(path, &base, &text)
+        }
+    }
+
+    /// Parses SSD text; `base` is the directory relative sources resolve against.
+    pub fn parse(file: &Path, base: &Path, text: &str) -> Result<SystemFile, SystemError> {
+        let root = Element::parse(text).map_err(|e| file_err(file, format!("not valid XML: {e}")))?;
+        if root.local_name() != "SystemStructureDescription" {
+            return Err(file_err(file, format!("the root element is <{}>, expected <ssd:SystemStructureDescription>", root.name)));
+        }
+        let version = root.get("version").unwrap_or("");
+        if !version.starts_with("1.") {
+            return Err(file_err(file, format!("SSD version '{version}' is not supported; write version=\"1.0\" (SSP 1.0)")));
+        }
+        let system = root.first("System").ok_or_else(|| file_err(file, "no <ssd:System> element"))?;
+        let system_params = read_bindings(file, base, system)?;
+        let mut components = Vec::new();
+        if let Some(els) = system.first("Elements") {
+            for c in &els.children {
+                match c.local_name() {
+                    "Component" => {}
+                    "System" => return Err(file_err(file, "nested <ssd:System> elements are not supported; flatten the system")),
+                    _ => continue,
+                }
+                let name = c.get("name").ok_or_else(|| file_err(file, "a <ssd:Component> has no name"))?.to_string();
+                let ty = c.get("type").unwrap_or("application/x-fmu-sharedlibrary");
+                if ty != "application/x-fmu-sharedlibrary" {
+                    return Err(file_err(file, format!("component '{name}' has type '{ty}'; only FMUs (application/x-fmu-sharedlibrary) are supported")));
+                }
+                let source = c.get("source").ok_or_else(|| file_err(file, format!("component '{name}' has no source attribute (the FMU path)")))?.to_string();
+                let rel = source.strip_prefix("file:").unwrap_or(&source);
+                let path = if Path::new(rel).is_absolute() { PathBuf::from(rel) } else { base.join(rel) };
+                let mut connectors = Vec::new();
+                if let Some(cs) = c.first("Connectors") {
+                    for k in cs.children_named("Connector") {
+                        let (t, unit) = parse_type(k);
+                        connectors.push(ConnectorDef {
+                            name: k.get("name").unwrap_or("").to_string(),
+                            kind: k.get("kind").unwrap_or("unspecified").to_string(),
+                            ty: t,
+                            unit,
+                        });
+                    }
+                }
+                let parameters = read_bindings(file, base, c)?;
+                if components.iter().any(|x: &ComponentDef| x.name == name) {
+                    return Err(file_err(file, format!("two components are named '{name}'; names must be unique")));
+                }
+                components.push(ComponentDef { name, source, path, connectors, parameters });
+            }
+        }
+        if components.is_empty() {
+            return Err(file_err(file, "the system has no components"));
+        }
+        // system-level parameters: "instance.variable"
+        for p in system_params {
+            let (inst, var) = p
+                .name
+                .split_once('.')
+                .ok_or_else(|| file_err(file, format!("system-level parameter '{}' must be named instance.variable", p.name)))?;
+            let comp = components
+                .iter_mut()
+                .find(|c| c.name == inst)
+                .ok_or_else(|| file_err(file, format!("parameter '{}' names instance '{inst}', which is not a component of the system", p.name)))?;
+            comp.parameters.push(ParameterValue { name: var.to_string(), ..p });
+        }
+        let mut connections = Vec::new();
+        if let Some(cs) = system.first("Connections") {
+            for c in cs.children_named("Connection") {
+                let g = |k: &str| -> Result<String, SystemError> {
+                    c.get(k).map(str::to_string).ok_or_else(|| file_err(file, format!("a <ssd:Connection> has no {k}")))
+                };
+                let con = ConnectionDef {
+                    start_element: g("startElement")?,
+                    start_connector: g("startConnector")?,
+                    end_element: g("endElement")?,
+                    end_connector: g("endConnector")?,
+                };
+                connections.push(con);
+            }
+        }
+        let (start_time, stop_time) = match root.first("DefaultExperiment") {
+            Some(d) => (
+                d.get("startTime").map(|s| parse_f64(file, "DefaultExperiment startTime", s)).transpose()?,
+                d.get("stopTime").map(|s| parse_f64(file, "DefaultExperiment stopTime", s)).transpose()?,
+            ),
+            None => (None, None),
+        };
+        let mut settings = MasterSettings::default();
+        let annotation_holders = [root.first("Annotations"), system.first("Annotations")];
+        for holder in annotation_holders.into_iter().flatten() {
+            for a in holder.children_named("Annotation") {
+                if a.get("type") != Some(ANNOTATION_TYPE) {
+                    continue;
+                }
+                if let Some(m) = a.first("Master") {
+                    settings = parse_settings(file, m)?;
+                }
+            }
+        }
+        let name = root.get("name").unwrap_or("system").to_string();
+        Ok(SystemFile { path: file.to_path_buf(), name, components, connections, start_time, stop_time, settings, _unpacked: None })
+    }
+}
+
+fn parse_settings(file: &Path, m: &Element) -> Result<MasterSettings, SystemError> {
+    let mut s = MasterSettings {
+        scheme: m.get("scheme").map(str::to_string),
+        order: m.get("order").map(|o| o.split_whitespace().map(str::to_string).collect()).unwrap_or_default(),
+        acceleration: m.get("acceleration").map(str::to_string),
+        ..Default::default()
+    };
+    if let Some(v) = m.get("extrapolation") {
+        s.extrapolation = Some(v.trim().parse().map_err(|_| file_err(file, format!("master setting extrapolation = '{v}' must be 0, 1 or 2")))?);
+    }
+    if let Some(v) = m.get("step") {
+        s.step = Some(parse_f64(file, "master setting step", v)?);
+    }
+    if let Some(v) = m.get("tolerance") {
+        s.tolerance = Some(parse_f64(file, "master setting tolerance", v)?);
+    }
+    if let Some(v) = m.get("maxIterations") {
+        s.max_iterations = Some(v.trim().parse().map_err(|_| file_err(file, format!("master setting maxIterations = '{v}' must be a positive integer")))?);
+    }
+    for c in m.children_named("ConsistencyCheck") {
+        let g = |k: &str| c.get(k).map(str::to_string).ok_or_else(|| file_err(file, format!("<ConsistencyCheck> needs attribute {k}")));
+        s.checks.push(ConsistencyCheck {
+            a: g("a")?,
+            b: g("b")?,
+            relative_tolerance: c.get("relativeTolerance").map(|v| parse_f64(file, "relativeTolerance", v)).transpose()?.unwrap_or(0.005),
+            fix: c.get("fix").unwrap_or("").to_string(),
+        });
+    }
+    for b in m.children_named("PowerBond") {
+        let g = |k: &str| b.get(k).map(str::to_string).ok_or_else(|| file_err(file, format!("<PowerBond> needs attribute {k}")));
+        s.bonds.push(BondDef {
+            name: b.get("name").unwrap_or("bond").to_string(),
+            force_output: g("forceOutput")?,
+            force_input: g("forceInput")?,
+            velocity_output: g("velocityOutput")?,
+            velocity_input: g("velocityInput")?,
+        });
+    }
+    Ok(s)
+}
+
+/// The value type of a model variable.
+pub fn var_type(v: &ScalarVariable) -> VarType {
+    match &v.kind {
+        VarKind::Real(_) => VarType::Real,
+        VarKind::Integer(_) | VarKind::Enumeration(_) => VarType::Integer,
+        VarKind::Boolean(_) => VarType::Boolean,
+        VarKind::String(_) => VarType::String,
+    }
+}
+
+/// Parses a `--set` value for a variable of the given type.
+pub fn parse_cli_value(ty: VarType, s: &str) -> Option<Value> {
+    let s = s.trim();
+    Some(match ty {
+        VarType::Real => Value::Real(s.parse().ok()?),
+        VarType::Integer => Value::Integer(s.parse().ok()?),
+        VarType::Boolean => Value::Boolean(match s {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => return None,
+        }),
+        VarType::String => Value::String(s.to_string()),
+    })
+}
+
+/// A system with its FMUs loaded and instantiated, all names resolved and checked.
+pub struct LoadedSystem {
+    pub file: SystemFile,
+    pub fmus: Vec<Fmu>,
+    pub instances: Vec<Instance>,
+    pub links: Vec<Link>,
+    pub parameter_links: Vec<Link>,
+    /// Values to set before initialization (after `--set` overrides).
+    pub values: Vec<(VarRef, Value)>,
+    /// Human-readable (instance.variable = value, origin) of `values`.
+    pub value_log: Vec<(String, String, String)>,
+    pub warnings: Vec<String>,
+}
+
+/// A resolved variable reference.
+#[derive(Clone, Debug)]
+pub struct ResolvedVar {
+    pub slave: usize,
+    pub var: ScalarVariable,
+}
+
+impl LoadedSystem {
+    /// Loads every FMU, instantiates it under its component name, applies parameters and
+    /// `overrides` ("instance.variable=value"), resolves and checks every connection.
+    /// Instantiation is skipped when `instantiate` is false (`cosim check`).
+    pub fn load(file: SystemFile, overrides: &[String], quiet: bool, instantiate: bool) -> Result<LoadedSystem, SystemError> {
+        let mut fmus = Vec::new();
+        for c in &file.components {
+            let fmu = if instantiate { Fmu::load(&c.path)? } else { Fmu::unpack(&c.path)? };
+            fmus.push(fmu);
+        }
+        let mut warnings = Vec::new();
+        for (c, f) in file.components.iter().zip(&fmus) {
+            for w in &f.warnings {
+                warnings.push(format!("{} ({}): {w}", c.name, c.path.display()));
+            }
+        }
+        let sys_path = file.path.clone();
+        let check = |m: String| SystemError::Check { file: sys_path.clone(), message: m };
+        let lookup = |inst: &str, var: &str, role: &str| -> Result<ResolvedVar, SystemError> {
+            let i = file.components.iter().position(|c| c.name == inst).ok_or_else(|| {
+                let names: Vec<&str> = file.components.iter().map(|c| c.name.as_str()).collect();
+                check(format!("{role} names instance '{inst}', which is not in the system (instances: {})", names.join(", ")))
+            })?;
+            let v = fmus[i].description.variable(var).ok_or_else(|| {
+                check(format!(
+                    "{role}: the FMU of '{inst}' ({}) has no variable '{var}'; run `cosim info {}` for its variables",
+                    file.components[i].path.display(),
+                    file.components[i].path.display()
+                ))
+            })?;
+            Ok(ResolvedVar { slave: i, var: v.clone() })
+        };
+
+        // connectors declared with a type must match the FMU
+        for (i, c) in file.components.iter().enumerate() {
+            for k in &c.connectors {
+                let v = fmus[i].description.variable(&k.name).ok_or_else(|| {
+                    check(format!("connector '{}.{}' does not exist in the FMU {}; fix the connector name", c.name, k.name, c.path.display()))
+                })?;
+                if let Some(t) = k.ty {
+                    if t != var_type(v) {
+                        return Err(check(format!(
+                            "connector '{}.{}' is declared {:?} but the FMU variable is {:?}; fix the connector type",
+                            c.name, k.name, t, var_type(v)
+                        )));
+                    }
+                }
+                if let (Some(u1), Some(u2)) = (&k.unit, v.unit()) {
+                    if u1 != u2 {
+                        return Err(check(format!(
+                            "connector '{}.{}' has unit '{u1}' but the FMU variable has unit '{u2}'; fix the connector's unit",
+                            c.name, k.name
+                        )));
+                    }
+                }
+            }
+        }
+
+        let mut links = Vec::new();
+        let mut parameter_links = Vec::new();
+        let mut fed: Vec<(usize, u32, String)> = Vec::new();
+        for con in &file.connections {
+            let what = format!("connection {}", con.describe());
+            let a = lookup(&con.start_element, &con.start_connector, &what)?;
+            let b = lookup(&con.end_element, &con.end_connector, &what)?;
+            let (ta, tb) = (var_type(&a.var), var_type(&b.var));
+            if ta != tb {
+                return Err(check(format!(
+                    "{what}: type mismatch, {}.{} is {:?} but {}.{} is {:?}; connect variables of the same type",
+                    con.start_element, con.start_connector, ta, con.end_element, con.end_connector, tb
+                )));
+            }
+            if let (Some(ua), Some(ub)) = (a.var.unit(), b.var.unit()) {
+                if ua != ub {
+                    return Err(check(format!(
+                        "{what}: unit mismatch, {}.{} is in '{ua}' but {}.{} is in '{ub}'; connect variables with the same unit",
+                        con.start_element, con.start_connector, con.end_element, con.end_connector
+                    )));
+                }
+            }
+            let from = VarRef { slave: a.slave, vr: a.var.value_reference };
+            let to = VarRef { slave: b.slave, vr: b.var.value_reference };
+            let link = Link { from, to, ty: ta };
+            match (a.var.causality, b.var.causality) {
+                (Causality::Output, Causality::Input) => links.push(link),
+                (Causality::CalculatedParameter | Causality::Parameter, Causality::Parameter) => parameter_links.push(link),
+                (ca, cb) => {
+                    return Err(check(format!(
+                        "{what}: a connection must go from an output to an input, or from a (calculated) parameter to a parameter; here it goes from {ca} to {cb}"
+                    )))
+                }
+            }
+            if let Some((_, _, prev)) = fed.iter().find(|(s, r, _)| *s == b.slave && *r == b.var.value_reference) {
+                return Err(check(format!(
+                    "{}.{} is fed twice (by {prev} and by {}.{}); an input takes exactly one connection, remove one",
+                    con.end_element, con.end_connector, con.start_element, con.start_connector
+                )));
+            }
+            fed.push((b.slave, b.var.value_reference, format!("{}.{}", con.start_element, con.start_connector)));
+        }
+        // unconnected inputs
+        for (i, f) in fmus.iter().enumerate() {
+            for v in &f.description.model_variables {
+                if v.causality == Causality::Input && !fed.iter().any(|(s, r, _)| *s == i && *r == v.value_reference) {
+                    warnings.push(format!(
+                        "input '{}.{}' is not connected; it keeps its start value{}",
+                        file.components[i].name,
+                        v.name,
+                        match &v.kind {
+                            VarKind::Real(r) => r.start.map(|s| format!(" {s}")).unwrap_or_default(),
+                            _ => String::new(),
+                        }
+                    ));
+                }
+            }
+        }
+
+        // parameter values, then overrides
+        let mut values: Vec<(VarRef, Value)> = Vec::new();
+        let mut value_log = Vec::new();
+        let mut put = |r: VarRef, v: Value, label: String, origin: String, values: &mut Vec<(VarRef, Value)>| {
+            values.retain(|(x, _)| *x != r);
+            value_log.retain(|(l, _, _): &(String, String, String)| *l != label);
+            value_log.push((label, v.to_string(), origin));
+            values.push((r, v));
+        };
+        for (i, c) in file.components.iter().enumerate() {
+            for p in &c.parameters {
+                let rv = lookup(&c.name, &p.name, &format!("parameter value from {}", p.origin))?;
+                let t = var_type(&rv.var);
+                if t != p.value.var_type() {
+                    return Err(check(format!(
+                        "parameter '{}.{}' (from {}) is given as {:?} but the variable is {:?}; use <ssv:{:?} value=…/>",
+                        c.name,
+                        p.name,
+                        p.origin,
+                        p.value.var_type(),
+                        t,
+                        t
+                    )));
+                }
+                if let (Some(u), Some(vu)) = (&p.unit, rv.var.unit()) {
+                    if u != vu {
+                        return Err(check(format!(
+                            "parameter '{}.{}' (from {}) is given in '{u}' but the variable is in '{vu}'; give the value in '{vu}'",
+                            c.name, p.name, p.origin
+                        )));
+                    }
+                }
+                if !matches!(rv.var.causality, Causality::Parameter | Causality::Input) {
+                    return Err(check(format!(
+                        "'{}.{}' has causality {} and cannot be set; only parameters and inputs take values",
+                        c.name, p.name, rv.var.causality
+                    )));
+                }
+                put(VarRef { slave: i, vr: rv.var.value_reference }, p.value.clone(), format!("{}.{}", c.name, p.name), p.origin.clone(), &mut values);
+            }
+        }
+        for o in overrides {
+            let (lhs, rhs) = o.split_once('=').ok_or_else(|| {
+                check(format!("--set '{o}' must have the form instance.variable=value"))
+            })?;
+            let (inst, var) = lhs.trim().split_once('.').ok_or_else(|| check(format!("--set '{o}': the name must be instance.variable")))?;
+            let rv = lookup(inst, var, &format!("--set {o}"))?;
+            let t = var_type(&rv.var);
+            let v = parse_cli_value(t, rhs).ok_or_else(|| check(format!("--set '{o}': '{rhs}' is not a valid {t:?} value for {lhs}")))?;
+            if !matches!(rv.var.causality, Causality::Parameter | Causality::Input) {
+                return Err(check(format!("--set '{o}': {lhs} has causality {} and cannot be set", rv.var.causality)));
+            }
+            put(VarRef { slave: rv.slave, vr: rv.var.value_reference }, v, lhs.trim().to_string(), "--set".into(), &mut values);
+        }
+
+        let mut instances = Vec::new();
+        if instantiate {
+            for (c, f) in file.components.iter().zip(&fmus) {
+                instances.push(f.instantiate(&c.name, quiet, !quiet)?);
+            }
+        }
+        Ok(LoadedSystem { file, fmus, instances, links, parameter_links, values, value_log, warnings })
+    }
+
+    /// Resolves "instance.variable".
+    pub fn resolve(&self, full: &str) -> Option<ResolvedVar> {
+        let (inst, var) = full.split_once('.')?;
+        let i = self.file.components.iter().position(|c| c.name == inst)?;
+        let v = self.fmus[i].description.variable(var)?;
+        Some(ResolvedVar { slave: i, var: v.clone() })
+    }
+
+    /// Instance names in system order.
+    pub fn names(&self) -> Vec<String> {
+        self.file.components.iter().map(|c| c.name.clone()).collect()
+    }
+}
