@@ -812,7 +812,8 @@ mod tests {
 
     /// Shallow water: with q0 = k0·h, k0 = ω/√(gh), expanding tanh q = q − q³/3 + 2q⁵/15 in
     /// ω² = g·k·tanh(kh) gives k/k0 = 1 + q0²/6 + (1/18 − 1/40)·q0⁴ + O(q0⁶); so
-    /// |k/k0 − 1 − q0²/6| ≤ 0.031·q0⁴ (+ rounding).
+    /// |k/k0 − 1 − q0²/6| ≈ 0.0306·q0⁴; asserted ≤ 0.04·q0⁴ (room for the O(q0⁶) term and rounding),
+    /// and ≥ 0.02·q0⁴ so that the fourth-order term itself is confirmed.
     #[test]
     fn shallow_water_limit() {
         for &(h, t) in &[(0.1, 100.0), (1.0, 60.0), (2.0, 300.0)] {
@@ -822,7 +823,7 @@ mod tests {
             let k = wave_number(w, h, G);
             let dev = k / k0 - 1.0 - q0 * q0 / 6.0;
             assert!(
-                dev.abs() <= 0.031 * q0.powi(4) + 4e-16,
+                dev <= 0.04 * q0.powi(4) + 4e-16 && dev >= 0.02 * q0.powi(4) - 4e-16,
                 "h = {h}, T = {t}: dev {dev:e}, q0 = {q0}"
             );
         }
