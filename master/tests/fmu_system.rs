@@ -1,0 +1,382 @@
+//! End-to-end tests through real FMUs (the oscillator cdylib packaged into temporary .fmu
+//! archives), SSP system files and the `cosim` binary.
+
+mod common;
+use common::*;
+use cosim::algorithm::*;
+use cosim::import::{Fmu, ImportError};
+use cosim::system::{LoadedSystem, SystemFile};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const SSD_HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="two-oscillators"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
+"#;
+
+fn param(name: &str, ty: &str, value: &str) -> String {
+    format!(r#"<ssv:Parameter name="{name}"><ssv:{ty} value="{value}"/></ssv:Parameter>"#)
+}
+
+fn component(name: &str, source: &str, params: &[String]) -> String {
+    format!(
+        r#"<ssd:Component name="{name}" source="{source}" type="application/x-fmu-sharedlibrary">
+  <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+    <ssv:ParameterSet version="1.0" name="{name}-parameters"><ssv:Parameters>{}</ssv:Parameters></ssv:ParameterSet>
+  </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+</ssd:Component>
+"#,
+        params.join("")
+    )
+}
+
+fn connection(a: &str, b: &str) -> String {
+    let (ae, ac) = a.split_once('.').unwrap();
+    let (be, bc) = b.split_once('.').unwrap();
+    format!(r#"<ssd:Connection startElement="{ae}" startConnector="{ac}" endElement="{be}" endConnector="{bc}"/>"#)
+}
+
+/// The two-oscillator system of tests/common as an SSD (connections, parameters, master
+/// annotation with a power bond), with `extra_connections` appended.
+fn two_oscillator_ssd(fmu: &str, extra_connections: &[String], extra_params1: &[String]) -> String {
+    let mut p1 = vec![param("mass", "Real", &M1.to_string()), param("stiffness", "Real", &K1.to_string()), param("x0", "Real", &X10.to_string())];
+    p1.extend_from_slice(extra_params1);
+    let p2 = vec![
+        param("mode", "Integer", "1"),
+        param("mass", "Real", &M2.to_string()),
+        param("stiffness", "Real", &K2.to_string()),
+        param("coupling_stiffness", "Real", &KC.to_string()),
+        param("x0", "Real", &X20.to_string()),
+        param("e0", "Real", &(X10 - X20).to_string()),
+    ];
+    let mut cons = vec![connection("osc1.v", "osc2.port.velocity"), connection("osc2.port.force", "osc1.force")];
+    cons.extend_from_slice(extra_connections);
+    format!(
+        r#"{SSD_HEAD}<ssd:System name="sys">
+<ssd:Elements>
+{}{}</ssd:Elements>
+<ssd:Connections>{}</ssd:Connections>
+</ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="2"/>
+<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master">
+  <cosim:Master xmlns:cosim="urn:org.riser-cosim:master" scheme="gauss-seidel" order="osc1 osc2" extrapolation="0" step="0.01">
+    <cosim:PowerBond name="spring" forceOutput="osc2.port.force" forceInput="osc1.force" velocityOutput="osc1.v" velocityInput="osc2.port.velocity"/>
+    <cosim:ConsistencyCheck a="osc1.x_start" b="osc1.x0" relativeTolerance="0.005" fix="set osc1.x0"/>
+  </cosim:Master>
+</ssc:Annotation></ssd:Annotations>
+</ssd:SystemStructureDescription>
+"#,
+        component("osc1", fmu, &p1),
+        component("osc2", fmu, &p2),
+        cons.join("\n")
+    )
+}
+
+struct Fixture {
+    dir: tempfile::TempDir,
+    ssd: PathBuf,
+}
+
+fn fixture_with(ssd_text: impl Fn(&str) -> String) -> Fixture {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    let ssd = dir.path().join("system.ssd");
+    std::fs::write(&ssd, ssd_text("oscillator.fmu")).unwrap();
+    Fixture { dir, ssd }
+}
+
+fn fixture() -> Fixture {
+    fixture_with(|f| two_oscillator_ssd(f, &[], &[]))
+}
+
+fn cosim(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim")).args(args).output().unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Through the FMU the master computes bit-for-bit what it computes in-process (same model
+/// code, same calls): the import layer adds nothing and loses nothing.
+#[test]
+fn fmu_run_equals_in_process_run() {
+    let fx = fixture();
+    let sys = LoadedSystem::load(SystemFile::load(&fx.ssd).unwrap(), &[], true, true).unwrap();
+    // only the two inputs unused in their modes are reported
+    assert_eq!(sys.warnings.len(), 2, "{:?}", sys.warnings);
+    let values = sys.values.clone();
+    let links = sys.links.clone();
+    let mut sys = sys;
+    let slaves: Vec<Box<dyn Slave>> = std::mem::take(&mut sys.instances).into_iter().map(|i| Box::new(i) as Box<dyn Slave>).collect();
+    let mut c = Coupling { slaves, links: links.clone(), parameter_links: vec![] };
+    c.initialize(0.0, Some(2.0), &values).unwrap();
+    let cfg = RunConfig { scheme: Scheme::GaussSeidel { order: vec![] }, extrapolation: 1, start: 0.0, stop: 2.0, step: 0.01 };
+    let mut fmu_x = Vec::new();
+    let (_, r) = c.run(&cfg, &mut |_, s| {
+        let mut v = [0.0, 0.0];
+        s[1].get_real(&[oscillator::fmu::vr::X, oscillator::fmu::vr::V], &mut v).map_err(|e| e.to_string())?;
+        fmu_x.push(v);
+        Ok(())
+    });
+    r.unwrap();
+
+    let slaves: Vec<Box<dyn Slave>> = vec![Box::new(InProc::new("osc1", true)), Box::new(InProc::new("osc2", true))];
+    let mut c2 = Coupling { slaves, links: system_links(), parameter_links: vec![] };
+    c2.initialize(0.0, Some(2.0), &system_values()).unwrap();
+    let mut ip_x = Vec::new();
+    let (_, r) = c2.run(&cfg, &mut |_, s| {
+        let mut v = [0.0, 0.0];
+        s[1].get_real(&[oscillator::fmu::vr::X, oscillator::fmu::vr::V], &mut v).map_err(|e| e.to_string())?;
+        ip_x.push(v);
+        Ok(())
+    });
+    r.unwrap();
+    assert_eq!(fmu_x.len(), 201);
+    assert_eq!(fmu_x, ip_x);
+}
+
+/// The iterated scheme works through real FMU state save/restore and reaches the in-process
+/// result exactly.
+#[test]
+fn iterated_scheme_through_fmu_state() {
+    let fx = fixture();
+    let out = fx.dir.path().join("it");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--scheme", "iterated", "--extrapolation", "1", "--tolerance", "1e-12", "--quiet"]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(json["statistics"]["steps_not_converged"], 0);
+    assert!(json["statistics"]["iterations_mean"].as_f64().unwrap() >= 2.0);
+    let (headers, cols) = cosim::output::read_csv(&out.join("results.csv")).unwrap();
+    let ix = headers.iter().position(|h| h == "osc1.x").unwrap();
+    let t_last = *cols[0].last().unwrap();
+    let (e1, _) = exact(t_last);
+    // iterated p = 1 is second order; at h = 0.01 over 2 s its error is ~1e-5 (see schemes.rs)
+    assert!((cols[ix].last().unwrap() - e1).abs() < 1e-4);
+}
+
+#[test]
+fn cli_run_writes_results_and_run_record() {
+    let fx = fixture();
+    let out = fx.dir.path().join("out");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet", "--every", "10"]);
+    assert!(ok, "{err}");
+    let (headers, cols) = cosim::output::read_csv(&out.join("results.csv")).unwrap();
+    assert_eq!(headers[0], "time");
+    assert!(headers.contains(&"osc1.x".to_string()) && headers.contains(&"osc2.port.force".to_string()));
+    // 200 steps, every 10th point plus t = 0: 21 rows, last at t = 2 exactly
+    assert_eq!(cols[0].len(), 21);
+    assert_eq!(*cols[0].last().unwrap(), 2.0);
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(json["status"], "ok");
+    assert_eq!(json["statistics"]["slaves"][0]["do_step_calls"], 200);
+    assert_eq!(json["scheme"], "gauss-seidel");
+    assert_eq!(json["consistency_checks"][0]["ok"], true);
+    assert!(json["power_bonds"][0]["residual"].is_number());
+
+    // --vars selection
+    let out2 = fx.dir.path().join("out2");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out2.to_str().unwrap(), "--quiet", "--vars", "osc2.*,*.v"]);
+    assert!(ok, "{err}");
+    let (headers, _) = cosim::output::read_csv(&out2.join("results.csv")).unwrap();
+    assert!(headers.iter().skip(1).all(|h| h.starts_with("osc2.") || h.ends_with(".v")), "{headers:?}");
+    assert!(headers.contains(&"osc1.v".to_string()));
+
+    // plot: no riser/tensioner variables → generic all.png
+    let (ok, stdout, err) = cosim(&["plot", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("all.png") && out.join("all.png").is_file());
+}
+
+/// The power-bond residual Σ h·(F·v_in − F_in·v) of Gauss–Seidel with zero-order hold is
+/// h·Σ h·F_n+1·(v_n − v_n+1) ≈ h·∫F·v̇ dt/… : first order in h, so halving h halves it
+/// (ratio 2 within ±20 % for the pre-asymptotic part).
+#[test]
+fn power_bond_residual_is_first_order() {
+    let fx = fixture();
+    let mut res = Vec::new();
+    for h in ["0.01", "0.005"] {
+        let out = fx.dir.path().join(format!("b{h}"));
+        let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet", "--step", h, "--vars", "osc1.x"]);
+        assert!(ok, "{err}");
+        let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+        res.push(json["power_bonds"][0]["residual"].as_f64().unwrap());
+    }
+    let ratio = res[0] / res[1];
+    assert!((ratio - 2.0).abs() < 0.4, "residuals {res:?}");
+}
+
+/// A failing doStep keeps the results so far and names the instance, the call and the time.
+#[test]
+fn failure_mid_run_keeps_partial_results() {
+    let fx = fixture();
+    let out = fx.dir.path().join("fail");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet", "--set", "osc2.fail_time=0.5"]);
+    assert!(!ok);
+    assert!(err.contains("osc2") && err.contains("fmi2DoStep") && err.contains("t = 0.5"), "{err}");
+    let (_, cols) = cosim::output::read_csv(&out.join("results.csv")).unwrap();
+    // points 0, 0.01, …, 0.5 were completed: 51 rows
+    assert_eq!(cols[0].len(), 51);
+    assert!((cols[0].last().unwrap() - 0.5).abs() < 1e-12);
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(json["status"], "failed");
+    assert_eq!(json["failed_at_time"], 0.5);
+}
+
+/// A calculated parameter linked to a parameter is resolved in initialization mode.
+#[test]
+fn parameter_link_is_resolved_in_initialization() {
+    let fx = fixture_with(|f| {
+        two_oscillator_ssd(f, &[connection("osc1.x_start", "osc2.x0")], &[]).replace(&param("x0", "Real", &X20.to_string()), "")
+    });
+    let out = fx.dir.path().join("pl");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet", "--set", "osc1.x0=1.25", "--stop", "0.01"]);
+    assert!(ok, "{err}");
+    let (headers, cols) = cosim::output::read_csv(&out.join("results.csv")).unwrap();
+    let ix = headers.iter().position(|h| h == "osc2.x").unwrap();
+    assert_eq!(cols[ix][0], 1.25);
+}
+
+#[test]
+fn unconnected_input_is_a_warning() {
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[], &[]));
+    let (ok, stdout, _) = cosim(&["check", fx.ssd.to_str().unwrap()]);
+    assert!(ok);
+    // osc1.port.velocity and osc2.force are unused inputs in their modes
+    assert!(stdout.contains("input 'osc1.port.velocity' is not connected"), "{stdout}");
+}
+
+#[test]
+fn ssp_archive_runs() {
+    let fx = fixture();
+    let ssp = fx.dir.path().join("system.ssp");
+    let f = std::fs::File::create(&ssp).unwrap();
+    let mut z = zip::ZipWriter::new(f);
+    let opts = zip::write::SimpleFileOptions::default();
+    z.start_file("SystemStructure.ssd", opts).unwrap();
+    z.write_all(two_oscillator_ssd("resources/oscillator.fmu", &[], &[]).as_bytes()).unwrap();
+    z.start_file("resources/oscillator.fmu", opts).unwrap();
+    z.write_all(&std::fs::read(fx.dir.path().join("oscillator.fmu")).unwrap()).unwrap();
+    z.finish().unwrap();
+    let out = fx.dir.path().join("ssp-out");
+    let (ok, _, err) = cosim(&["run", ssp.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet", "--stop", "0.1"]);
+    assert!(ok, "{err}");
+}
+
+#[test]
+fn info_lists_variables_and_capabilities() {
+    let fx = fixture();
+    let (ok, stdout, err) = cosim(&["info", fx.dir.path().join("oscillator.fmu").to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("port.force") && stdout.contains("canGetAndSetFMUstate=true") && stdout.contains("Default experiment"), "{stdout}");
+    let (ok, stdout, err) = cosim(&["check", fx.dir.path().join("oscillator.fmu").to_str().unwrap()]);
+    assert!(ok && stdout.contains("OK"), "{stdout}{err}");
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad inputs: one clear error naming the file / variable / fix
+// ---------------------------------------------------------------------------------------
+
+fn check_fails(ssd: &Path, needles: &[&str]) {
+    let (ok, stdout, err) = cosim(&["check", ssd.to_str().unwrap()]);
+    assert!(!ok, "check succeeded: {stdout}");
+    for n in needles {
+        assert!(err.contains(n), "error lacks '{n}': {err}");
+    }
+    assert_eq!(err.trim().lines().count(), 1, "one sentence expected: {err}");
+}
+
+#[test]
+fn corrupt_zip_is_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("broken.fmu");
+    std::fs::write(&p, b"PK\x03\x04 this is not a zip").unwrap();
+    let e = Fmu::load(&p).err().unwrap();
+    assert!(matches!(e, ImportError::CorruptArchive { .. }));
+    assert!(e.to_string().contains("broken.fmu") && e.to_string().contains("re-export"), "{e}");
+}
+
+#[test]
+fn escaping_entry_is_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("evil.fmu");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
+    z.start_file("../../escape.txt", zip::write::SimpleFileOptions::default()).unwrap();
+    z.write_all(b"x").unwrap();
+    z.finish().unwrap();
+    let e = Fmu::load(&p).err().unwrap();
+    assert!(matches!(e, ImportError::UnsafeEntry { .. }), "{e}");
+    assert!(e.to_string().contains("../../escape.txt"));
+    assert!(!dir.path().parent().unwrap().join("escape.txt").exists());
+}
+
+#[test]
+fn wrong_fmi_version_is_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = oscillator_fmu(dir.path(), "v3.fmu", |s| s.replacen("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"", 1));
+    let e = Fmu::load(&p).err().unwrap();
+    assert!(matches!(e, ImportError::WrongVersion { .. }), "{e}");
+    assert!(e.to_string().contains("v3.fmu") && e.to_string().contains("3.0"));
+}
+
+#[test]
+fn missing_binary_is_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = oscillator_fmu(dir.path(), "nobin.fmu", |s| s.replace("modelIdentifier=\"oscillator\"", "modelIdentifier=\"other\""));
+    let e = Fmu::load(&p).err().unwrap();
+    assert!(matches!(e, ImportError::MissingBinary { .. }), "{e}");
+    assert!(e.to_string().contains("binaries/linux64/other.so"), "{e}");
+}
+
+#[test]
+fn wrong_guid_is_rejected_with_the_fmus_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = oscillator_fmu(dir.path(), "osc.fmu", |s| s);
+    let fmu = Fmu::load(&p).unwrap();
+    let e = fmu.instantiate_with_guid("x", true, false, Some("{not-the-guid}")).err().unwrap();
+    assert!(matches!(e, ImportError::Instantiate { .. }));
+    let m = e.to_string();
+    assert!(m.contains("osc.fmu") && m.contains("GUID"), "{m}");
+}
+
+#[test]
+fn unknown_variable_is_rejected() {
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[connection("osc1.nonexistent", "osc2.force")], &[]));
+    check_fails(&fx.ssd, &["system.ssd", "osc1", "nonexistent", "cosim info"]);
+}
+
+#[test]
+fn type_mismatch_is_rejected() {
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[], &[param("mode", "Real", "1.0")]));
+    check_fails(&fx.ssd, &["system.ssd", "osc1.mode", "Integer"]);
+}
+
+#[test]
+fn unit_mismatch_is_rejected() {
+    // x [m] → force [N]
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[connection("osc1.x", "osc2.force")], &[]));
+    check_fails(&fx.ssd, &["system.ssd", "unit mismatch", "osc1.x", "osc2.force", "'m'", "'N'"]);
+}
+
+#[test]
+fn input_fed_twice_is_rejected() {
+    // a velocity output (same type and unit) isolates the "fed twice" check
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[connection("osc2.v", "osc2.port.velocity")], &[]));
+    check_fails(&fx.ssd, &["system.ssd", "osc2.port.velocity", "fed twice", "osc1.v", "osc2.v"]);
+}
+
+#[test]
+fn bad_set_override_is_rejected() {
+    let fx = fixture();
+    let (ok, _, err) = cosim(&["check", fx.ssd.to_str().unwrap(), "--set", "osc1.mass=heavy"]);
+    assert!(!ok && err.contains("osc1.mass") && err.contains("heavy"), "{err}");
+}
+
+#[test]
+fn consistency_check_failure_names_the_fix() {
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[], &[]).replace(r#"b="osc1.x0""#, r#"b="osc2.x0""#));
+    let out = fx.dir.path().join("cc");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert!(!ok);
+    assert!(err.contains("osc1.x_start") && err.contains("osc2.x0") && err.contains("set osc1.x0"), "{err}");
+}
