@@ -505,7 +505,8 @@ impl LoadedSystem {
 
         let mut links = Vec::new();
         let mut parameter_links = Vec::new();
-        let mut fed: Vec<(usize, u32, String)> = Vec::new();
+        // (slave, value reference, type): value references are unique per type only
+        let mut fed: Vec<(usize, u32, VarType, String)> = Vec::new();
         for con in &file.connections {
             let what = format!("connection {}", con.describe());
             let a = lookup(&con.start_element, &con.start_connector, &what)?;
@@ -537,18 +538,18 @@ impl LoadedSystem {
                     )))
                 }
             }
-            if let Some((_, _, prev)) = fed.iter().find(|(s, r, _)| *s == b.slave && *r == b.var.value_reference) {
+            if let Some((_, _, _, prev)) = fed.iter().find(|(s, r, t, _)| *s == b.slave && *r == b.var.value_reference && *t == tb) {
                 return Err(check(format!(
                     "{}.{} is fed twice (by {prev} and by {}.{}); an input takes exactly one connection, remove one",
                     con.end_element, con.end_connector, con.start_element, con.start_connector
                 )));
             }
-            fed.push((b.slave, b.var.value_reference, format!("{}.{}", con.start_element, con.start_connector)));
+            fed.push((b.slave, b.var.value_reference, tb, format!("{}.{}", con.start_element, con.start_connector)));
         }
         // unconnected inputs
         for (i, f) in fmus.iter().enumerate() {
             for v in &f.description.model_variables {
-                if v.causality == Causality::Input && !fed.iter().any(|(s, r, _)| *s == i && *r == v.value_reference) {
+                if v.causality == Causality::Input && !fed.iter().any(|(s, r, t, _)| *s == i && *r == v.value_reference && *t == var_type(v)) {
                     warnings.push(format!(
                         "input '{}.{}' is not connected; it keeps its start value{}",
                         file.components[i].name,
@@ -566,7 +567,7 @@ impl LoadedSystem {
         let mut values: Vec<(VarRef, Value)> = Vec::new();
         let mut value_log = Vec::new();
         let mut put = |r: VarRef, v: Value, label: String, origin: String, values: &mut Vec<(VarRef, Value)>| {
-            values.retain(|(x, _)| *x != r);
+            values.retain(|(x, old)| !(*x == r && old.var_type() == v.var_type()));
             value_log.retain(|(l, _, _): &(String, String, String)| *l != label);
             value_log.push((label, v.to_string(), origin));
             values.push((r, v));
