@@ -119,7 +119,7 @@ fn venv() -> Result<PathBuf> {
 fn test() -> Result<()> {
     fmu()?;
     run(cargo().args(["build", "--release", "--workspace", "--bins"]))?;
-    run(cargo().args(["test", "--release", "--workspace"]))?;
+    run(cargo().args(["test", "--release", "--workspace", "--no-fail-fast"]))?;
     let py = venv()?;
     let root = root();
     say("running the FMPy cross-check (tests/python)");
