@@ -1174,3 +1174,317 @@ impl RiserPlatform {
         e
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::standin::SpringTensioner;
+
+    fn run(m: &mut RiserPlatform, t0: f64, h: f64, steps: usize, tens: Option<&mut SpringTensioner>, mut obs: impl FnMut(f64, &Outputs)) {
+        let mut tens = tens;
+        for k in 0..steps {
+            let t = t0 + k as f64 * h;
+            if let Some(ts) = tens.as_deref_mut() {
+                let i = m.inputs();
+                m.set_inputs(Inputs { payout_rate: ts.v, payout: ts.payout(), ..i });
+            }
+            m.step(t, h).unwrap();
+            let o = m.outputs();
+            if let Some(ts) = tens.as_deref_mut() {
+                ts.step(o.winch_tension, h);
+            }
+            obs(t + h, &o);
+        }
+    }
+
+    /// Calm water, no current, zero payout, latched: the initial state is the exact static
+    /// equilibrium (riser lengths from the tension distribution, wire stretched to carry
+    /// tension_start, hull ballasted), so only rounding (~1e-16 relative of ~1e6 N forces)
+    /// drives any motion. Over 60 s heave, ring and LMRP must stay within 1 mm and the wire
+    /// tension within 0.1 % (SPEC §7 / brief).
+    #[test]
+    fn calm_static_state_stays_static() {
+        let mut p = Params::default();
+        p.t_disconnect = f64::INFINITY;
+        let t0 = -8.0;
+        let mut m = RiserPlatform::new(p.clone(), t0).unwrap();
+        let z_ring0 = m.s.pos[0][1];
+        let (mut max_heave, mut max_ring, mut max_lmrp, mut max_dt): (f64, f64, f64, f64) = (0.0, 0.0, 0.0, 0.0);
+        let mut max_surge: f64 = 0.0;
+        run(&mut m, t0, 0.001, 60_000, None, |_, o| {
+            max_heave = max_heave.max(o.platform_heave.abs());
+            max_surge = max_surge.max(o.platform_surge.abs());
+            max_lmrp = max_lmrp.max((o.lmrp_z - p.z_lfj).abs());
+            max_dt = max_dt.max((o.winch_tension - p.tension_start).abs() / p.tension_start);
+        });
+        max_ring = max_ring.max((m.s.pos[0][1] - z_ring0).abs());
+        eprintln!("calm static: max |heave| {max_heave:.2e} m, |surge| {max_surge:.2e} m, ring drift {max_ring:.2e} m, LMRP drift {max_lmrp:.2e} m, tension dev {max_dt:.2e}");
+        assert!(max_heave < 1e-3 && max_ring < 1e-3 && max_lmrp < 1e-3 && max_dt < 1e-3);
+        assert_eq!(m.outputs().endstop_contacts, 0);
+    }
+
+    /// Statics consistency: ballast floats the hull with the wire tension and mooring pull-down,
+    /// the connector carries T_bottom − LMRP submerged weight, and the stack submerged weight is
+    /// the riser's (steel − water on the submerged part, dry above MWL) plus the LMRP's:
+    /// w_sub = (ρ_s − ρ)·A_s·g·85 m + ρ_s·A_s·g·5 m + (m_L − ρV_L)·g, to rounding.
+    #[test]
+    fn statics_closed_form() {
+        let p = Params::default();
+        let m = RiserPlatform::new(p.clone(), -8.0).unwrap();
+        let rp = p.riser_props();
+        let a_s = rp.area_steel();
+        let sub = 85.0;
+        let dry = 5.0;
+        let w_riser = (p.riser_density - p.rho) * a_s * p.g * sub + p.riser_density * a_s * p.g * dry;
+        let w_lmrp = (p.lmrp_mass - p.rho * p.lmrp_volume) * p.g;
+        let w = w_riser + w_lmrp;
+        let err = (m.stack_submerged_weight() - w).abs() / w;
+        eprintln!("stack submerged weight {:.1} N (closed form {:.1} N), rel err {err:.1e}; overpull {:.3}", m.stack_submerged_weight(), w, p.tension_start / w);
+        assert!(err < 1e-9);
+        let o = m.outputs();
+        let conn = p.tension_start - w;
+        assert!((o.connector_force - conn).abs() < 1e-6 * p.tension_start, "connector {} vs {conn}", o.connector_force);
+        assert!((o.winch_tension - p.tension_start).abs() < 1e-6 * p.tension_start);
+        // the top segment carries the wire tension less the ring node's dry weight (half a segment)
+        let t_top = p.tension_start - p.riser_density * a_s * p.g * 1.5;
+        assert!((o.riser_top_tension - t_top).abs() < 1e-6 * p.tension_start);
+    }
+
+    /// Energy with drag, damping and waves off: the forces are gradients of the potentials in
+    /// `energy()` (the mooring through its accumulated work), so velocity Verlet keeps the total
+    /// within O((ω dt)²) of the start; the platform/riser modes excited here have ω dt < 0.01,
+    /// the anisotropic riser added mass is non-Hamiltonian only to second order in the ~1e-4
+    /// rotations, and the mooring's Taylor model (re-expanded every 10 ms, forward-difference
+    /// stiffness) adds a path-dependence of order |Δq|·|∂K| per update. Tolerance: 1 % of the
+    /// injected kinetic energy.
+    #[test]
+    fn energy_conserved_without_damping() {
+        let mut p = Params::default();
+        p.t_disconnect = f64::INFINITY;
+        p.riser_cd = 0.0;
+        p.riser_cd_axial = 0.0;
+        p.riser_damping_ratio = 0.0;
+        p.lmrp_cda_vertical = 0.0;
+        p.lmrp_cda_lateral = 0.0;
+        p.spar_cd = 0.0;
+        p.spar_cd_end = 0.0;
+        p.wire_damping = 0.0;
+        p.endstop_d = 0.0;
+        p.guide_damping = 0.0;
+        let t0 = 0.0;
+        let mut m = RiserPlatform::new(p, t0).unwrap();
+        let e_static = m.energy();
+        m.s.qd = [0.1, 0.005, 0.002];
+        m.eval(t0).unwrap();
+        let e0 = m.energy();
+        let de0 = e0 - e_static;
+        let mut max_dev: f64 = 0.0;
+        for k in 0..30 {
+            run(&mut m, t0 + k as f64, 0.001, 1000, None, |_, _| {});
+            max_dev = max_dev.max((m.energy() - e0).abs());
+        }
+        eprintln!("system energy: injected {de0:.3e} J, max deviation {max_dev:.3e} J ({:.2e})", max_dev / de0);
+        assert!(max_dev < 0.01 * de0);
+    }
+
+    /// Disconnect in calm water with the payout following a stand-in spring tensioner (1.5 t
+    /// piston, 11 kN/m, 10 kN·s/m): the net upward force at release is T0 − W_sub ≈ 85 kN on
+    /// ≈ 48 t (stack + internal water + LMRP added mass + piston) → a0 ≈ 1.75 m/s², falling
+    /// with the gas spring and the LMRP drag; the 1.5 m stroke closes after t ≈ sqrt(2·1.5/a)
+    /// ∈ [1.2, 1.7] s for a ∈ [1, 2] m/s². Checks: `disconnected` turns true at the input, the
+    /// first end-stop contact falls in [1.0, 2.5] s after the release, by then the LMRP has risen
+    /// by more than 1 m (the stroke less the wire and riser recovery), and the riser top goes into
+    /// compression at the hit (the paper's observation).
+    #[test]
+    fn disconnect_lmrp_rises_and_ring_recoils() {
+        let mut p = Params::default();
+        p.t_disconnect = f64::INFINITY;
+        let t0 = 0.0;
+        let mut m = RiserPlatform::new(p.clone(), t0).unwrap();
+        let mut tens = SpringTensioner::new(p.tension_start, p.y0);
+        let h = 0.001;
+        run(&mut m, t0, h, 1000, Some(&mut tens), |_, o| assert!(!o.disconnected));
+        let t_rel = 1.0;
+        m.set_inputs(Inputs { disconnect: true, ..m.inputs() });
+        let mut first_hit: Option<(f64, f64)> = None;
+        let mut min_top: f64 = f64::INFINITY;
+        run(&mut m, t_rel, h, 4000, Some(&mut tens), |t, o| {
+            assert!(o.disconnected);
+            if o.endstop_contacts > 0 && first_hit.is_none() {
+                first_hit = Some((t, o.lmrp_clearance));
+            }
+            if first_hit.is_some() && t < first_hit.unwrap().0 + 0.2 {
+                min_top = min_top.min(o.riser_top_tension);
+            }
+        });
+        let (t_hit, clearance) = first_hit.expect("the ring reaches the end stop");
+        eprintln!("disconnect: first end-stop hit {:.3} s after release, LMRP clearance {clearance:.3} m, min top tension {min_top:.0} N", t_hit - t_rel);
+        assert!(t_hit - t_rel > 1.0 && t_hit - t_rel < 2.5);
+        assert!(clearance > 1.0);
+        assert!(min_top < 0.0);
+    }
+
+    /// Run `p` from t0 for `steps` communication steps of 1 ms with the stand-in tensioner, at the
+    /// automatic internal step and at half of it; returns both output series.
+    fn halving_pair(p: &Params, t0: f64, steps: usize) -> (Vec<Outputs>, Vec<Outputs>, f64) {
+        let mut out = Vec::new();
+        let mut dt = 0.0;
+        for half in [false, true] {
+            let mut pp = p.clone();
+            let m0 = RiserPlatform::new(pp.clone(), t0).unwrap();
+            dt = m0.dt_internal();
+            if half {
+                pp.dt_internal = 0.5 * dt;
+            }
+            let mut m = RiserPlatform::new(pp, t0).unwrap();
+            let mut tens = SpringTensioner::new(p.tension_start, p.y0);
+            let mut s = Vec::new();
+            run(&mut m, t0, 0.001, steps, Some(&mut tens), |_, o| s.push(*o));
+            out.push(s);
+        }
+        let b = out.pop().unwrap();
+        let a = out.pop().unwrap();
+        (a, b, dt)
+    }
+
+    /// Worst differences of the reference outputs, each relative to its scale: tension_start for
+    /// forces, `amp` for platform and LMRP motions, 0.01 rad for angles.
+    fn worst_diff(a: &[Outputs], b: &[Outputs], p: &Params, amp: f64) -> [f64; 7] {
+        let mut worst = [0.0f64; 7];
+        for (x, y) in a.iter().zip(b.iter()) {
+            let d = [
+                (x.winch_tension - y.winch_tension).abs() / p.tension_start,
+                (x.riser_top_tension - y.riser_top_tension).abs() / p.tension_start,
+                (x.platform_heave - y.platform_heave).abs() / amp,
+                (x.platform_surge - y.platform_surge).abs() / amp,
+                (x.connector_force - y.connector_force).abs() / p.tension_start,
+                (x.lmrp_z - y.lmrp_z).abs() / amp,
+                (x.ufj_angle - y.ufj_angle).abs() / 0.01,
+            ];
+            for k in 0..7 {
+                worst[k] = worst[k].max(d[k]);
+            }
+        }
+        worst
+    }
+
+    /// Internal step halving (SPEC §3 numerics), connected in the reference sea (H = 2 m,
+    /// T = 10 s) with a 20 s ramp so that no end-stop contact occurs, over [−20, 0] s with a
+    /// compensating stand-in tensioner. Velocity Verlet is second order: the difference is ≈ 3/4
+    /// of the coarse-step error. All reference outputs must agree within 0.1 % of their scale
+    /// (tension_start for forces, the wave amplitude for motions, 0.01 rad for angles).
+    #[test]
+    fn step_halving_connected_in_waves_below_0p1_percent() {
+        let mut p = Params::default();
+        p.sea = SeaKind::Regular;
+        p.ramp_start = -20.0;
+        p.ramp_duration = 20.0;
+        let (a, b, dt) = halving_pair(&p, -20.0, 20_000);
+        assert_eq!(a.last().unwrap().endstop_contacts, 0);
+        let w = worst_diff(&a, &b, &p, 0.5 * p.wave_height);
+        eprintln!("step halving (connected, waves; dt {dt:.3e} s): tension {:.1e}, top tension {:.1e}, heave {:.1e}, surge {:.1e}, connector {:.1e}, lmrp {:.1e}, ufj {:.1e}", w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
+        assert!(w.iter().all(|x| *x < 1e-3));
+    }
+
+    /// Internal step halving through the calm disconnect, up to 20 ms before the first end-stop
+    /// hit (the recoil): the same 0.1 % criterion (motions relative to the 1.5 m stroke). At and
+    /// after the hit the 1e9 N/m contact resolved on a 1 ms output grid is sensitive to the
+    /// step; the first-hit compression peak is only required to agree within 5 % (reported).
+    #[test]
+    fn step_halving_through_disconnect() {
+        let mut p = Params::default();
+        p.t_disconnect = 0.0;
+        let (a, b, dt) = halving_pair(&p, -1.0, 4000);
+        let k_hit = a.iter().position(|o| o.endstop_contacts > 0).expect("recoil reaches the end stop");
+        let w = worst_diff(&a[..k_hit - 20], &b[..k_hit - 20], &p, p.y0);
+        let peak = |s: &[Outputs]| s[k_hit.saturating_sub(5)..(k_hit + 100).min(s.len())].iter().map(|o| o.riser_top_tension).fold(f64::MAX, f64::min);
+        let (pa, pb) = (peak(&a), peak(&b));
+        let dpeak = (pa - pb).abs() / pb.abs();
+        eprintln!(
+            "step halving (disconnect; dt {dt:.3e} s) before the hit: tension {:.1e}, top tension {:.1e}, heave {:.1e}, lmrp {:.1e}; first-hit peak top tension {pa:.0} vs {pb:.0} N ({dpeak:.1e})",
+            w[0], w[1], w[2], w[5]
+        );
+        assert!(w.iter().all(|x| *x < 1e-3));
+        assert!(dpeak < 0.05);
+    }
+
+    /// NaN inputs and invalid step sizes are rejected with the state unchanged; a blown-up state
+    /// (an internal step far above the stability bound) returns Err and restores the step start.
+    #[test]
+    fn bad_input_and_blow_up_rejected() {
+        let p = Params::default();
+        let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
+        m.step(0.0, 0.001).unwrap();
+        let before = bincode_like(&m);
+        m.set_inputs(Inputs { payout_rate: f64::NAN, ..Default::default() });
+        assert!(matches!(m.step(0.001, 0.001), Err(StepError::NonFiniteInput { .. })));
+        m.set_inputs(Inputs { wire_force: f64::INFINITY, ..Default::default() });
+        assert!(m.step(0.001, 0.001).is_err());
+        m.set_inputs(Inputs::default());
+        assert!(matches!(m.step(0.001, f64::NAN), Err(StepError::InvalidStep { .. })));
+        assert!(matches!(m.step(0.001, -1.0), Err(StepError::InvalidStep { .. })));
+        assert_eq!(before, bincode_like(&m));
+        let mut pb = p.clone();
+        pb.dt_internal = 0.05;
+        let mut mb = RiserPlatform::new(pb, 0.0).unwrap();
+        let snap = bincode_like(&mb);
+        let r = mb.step(0.0, 0.5);
+        assert!(matches!(r, Err(StepError::Diverged { .. })), "{r:?}");
+        assert_eq!(snap, bincode_like(&mb));
+    }
+
+    /// A state fingerprint: the Debug text of the outputs, time and dynamic state.
+    fn bincode_like(m: &RiserPlatform) -> String {
+        format!("{:?}{:?}{:?}{:?}{:?}", m.outputs(), m.time(), m.s.pos, m.s.vel, m.s.q)
+    }
+
+    #[test]
+    fn params_validate_names_the_field() {
+        let mut p = Params::default();
+        p.riser_wall = 0.3;
+        assert_eq!(p.validate().unwrap_err().field, "riser_wall");
+        let mut p = Params::default();
+        p.z_top = 6.0;
+        assert_eq!(p.validate().unwrap_err().field, "z_top");
+        let mut p = Params::default();
+        p.rho = f64::NAN;
+        assert_eq!(p.validate().unwrap_err().field, "rho");
+        let mut p = Params::default();
+        p.n_segments = 1;
+        assert_eq!(p.validate().unwrap_err().field, "n_segments");
+        let mut p = Params::default();
+        p.tension_start = 1e5; // below the stack weight: the riser would be in compression
+        assert_eq!(RiserPlatform::new(p, 0.0).unwrap_err().field, "tension_start");
+        assert!(Params::default().validate().is_ok());
+    }
+
+    /// Coupled surge–pitch free oscillation of the platform in the full system (calm, drag off,
+    /// stand-in tensioner): SPEC §5 wants the pitch period well away from the 10 s wave period.
+    /// The period follows from the 2×2 surge–pitch mass matrix and the restoring (C55, riser and
+    /// mooring); expected ≈ 7 s. Assert only |T − 10 s| > 1.5 s and report the value.
+    #[test]
+    fn pitch_period_away_from_wave_period() {
+        let mut p = Params::default();
+        p.t_disconnect = f64::INFINITY;
+        p.spar_cd = 0.0;
+        p.spar_cd_end = 0.0;
+        let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
+        m.s.qd[2] = 0.002;
+        m.eval(0.0).unwrap();
+        let mut tens = SpringTensioner::new(p.tension_start, p.y0);
+        let (mut ts, mut ys) = (Vec::new(), Vec::new());
+        run(&mut m, 0.0, 0.002, 30_000, Some(&mut tens), |t, o| {
+            ts.push(t);
+            ys.push(o.platform_pitch);
+        });
+        let mut cross = Vec::new();
+        for k in 1..ys.len() {
+            if ys[k - 1] < 0.0 && ys[k] >= 0.0 {
+                cross.push(ts[k - 1] + (-ys[k - 1]) / (ys[k] - ys[k - 1]) * (ts[k] - ts[k - 1]));
+            }
+        }
+        let period = (cross[cross.len() - 1] - cross[0]) / (cross.len() - 1) as f64;
+        eprintln!("pitch period (coupled, with riser and mooring): {period:.3} s over {} cycles; C55 {:.3e} N·m/rad", cross.len() - 1, m.spar.c55);
+        assert!((period - 10.0).abs() > 1.5);
+    }
+}
