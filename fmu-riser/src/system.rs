@@ -842,6 +842,9 @@ impl RiserPlatform {
             return Ok(());
         }
         let q = self.s.q;
+        if !(q.iter().all(|v| v.is_finite()) && q[1].abs() < self.p.depth && q[2].abs() < 1.0) {
+            return Err(StepError::Diverged { t: tau, what: format!("platform at x = {} m, z = {} m, pitch = {} rad", q[0], q[1], q[2]) });
+        }
         let merr = |e: crate::mooring::MooringError| StepError::Mooring { t: tau, message: e.to_string() };
         let f0 = self.mooring.forces(q[0], q[1], q[2]).map_err(merr)?;
         let f0 = [f0.0, f0.1, f0.2];
