@@ -145,6 +145,30 @@ fn demo() -> Result<()> {
     Ok(())
 }
 
+/// Run the five scenarios and copy their figures to docs/img/ (the validation report's plots).
+fn figures() -> Result<()> {
+    fmu()?;
+    run(cargo().args(["build", "--release", "-p", "cosim"]))?;
+    let root = root();
+    let cosim = root.join("target").join("release").join("cosim");
+    let img = root.join("docs").join("img");
+    std::fs::create_dir_all(&img)?;
+    for s in ["calm-disconnect", "waves-2m", "waves-2m-current", "waves-3.5m", "calm-disconnect-arv"] {
+        let out = root.join("out").join(s);
+        run(Command::new(&cosim).arg("run").arg(root.join("examples").join(format!("{}.ssd", s))).arg("--output").arg(&out).arg("--quiet").current_dir(&root))?;
+        run(Command::new(&cosim).arg("plot").arg(&out).current_dir(&root))?;
+        for e in std::fs::read_dir(&out)? {
+            let p = e?.path();
+            if p.extension().map(|x| x == "png").unwrap_or(false) {
+                let name = format!("{}-{}", s, p.file_name().unwrap().to_string_lossy());
+                std::fs::copy(&p, img.join(&name))?;
+            }
+        }
+    }
+    say(&format!("figures copied to {}", img.display()));
+    Ok(())
+}
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let _ = Causality::Input; // the description types are used by the documentation generator
@@ -152,9 +176,10 @@ fn main() -> Result<()> {
         Some("fmu") => fmu(),
         Some("test") => test(),
         Some("demo") => demo(),
+        Some("figures") => figures(),
         Some("venv") => venv().map(|p| println!("{}", p.display())),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|test|demo|venv>\n  fmu   build and package the FMUs into target/fmu/\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  venv  create the Python venv with the pinned FMPy and print its python");
+            eprintln!("usage: cargo xtask <fmu|test|demo|figures|venv>\n  fmu   build and package the FMUs into target/fmu/\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  figures  run the five scenarios and copy their plots to docs/img/\n  venv  create the Python venv with the pinned FMPy and print its python");
             std::process::exit(2)
         }
     }
