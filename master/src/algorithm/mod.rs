@@ -626,8 +626,14 @@ fn run_inner(
 
     for n in 0..n_steps {
         let t_n = t0 + n as f64 * h;
-        let t_next = if n + 1 == n_steps { cfg.stop } else { t0 + (n + 1) as f64 * h };
-        let hn = t_next - t_n;
+        let t_next_regular = t0 + (n + 1) as f64 * h;
+        // The step size passed is h itself (not a difference of rounded times), so every FMU
+        // sees the same h; only a last partial step is shortened to end at `stop`.
+        let (t_next, hn) = if n + 1 == n_steps && (t_next_regular - cfg.stop).abs() > 1e-9 * h {
+            (cfg.stop, cfg.stop - t_n)
+        } else {
+            (t_next_regular, h)
+        };
         let fail = |source| RunError::Slave { time: t_n, source };
         let mut iters = 1u32;
         match &cfg.scheme {

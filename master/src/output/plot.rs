@@ -23,11 +23,8 @@ fn figures() -> Vec<(&'static str, Vec<Panel>)> {
             "fig_a_platform_riser.png",
             vec![
                 Panel { title: "Platform heave", ylabel: "m", series: vec![("riser.platform.heave", "heave", 1.0)] },
-                Panel {
-                    title: "LMRP",
-                    ylabel: "m",
-                    series: vec![("riser.lmrp.z", "LMRP z", 1.0), ("riser.lmrp.clearance", "clearance", 1.0)],
-                },
+                Panel { title: "LMRP height", ylabel: "m", series: vec![("riser.lmrp.z", "LMRP z", 1.0)] },
+                Panel { title: "LMRP clearance above the BOP", ylabel: "m", series: vec![("riser.lmrp.clearance", "clearance", 1.0)] },
                 Panel {
                     title: "Tension",
                     ylabel: "kN",
