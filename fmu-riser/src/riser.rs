@@ -131,6 +131,8 @@ pub struct RiserLine {
     pub ea: f64,
     /// EA/l0 per segment (kept in step with `l0` by the constructor and `set_static_lengths`)
     pub k_ax: Vec<f64>,
+    /// 1/m_s and 1/(m_s + m_a) per node (no extra mass)
+    pub inv_m: Vec<[f64; 2]>,
 }
 
 /// Antiderivative used by the hydrostatic potential: H(z) = −min(z, 0)²/2, H' = max(−z, 0).
@@ -219,7 +221,8 @@ impl RiserLine {
             *k = ei / (0.5 * (l_nom[i - 1] + l_nom[i]));
         }
         let k_ax = l_nom.iter().map(|l| ea / l).collect();
-        RiserLine { props, n, l0: l_nom.clone(), l_nom, c_ax, kb, m_s, m_a, v_fk, w_steel, ea, k_ax }
+        let inv_m = m_s.iter().zip(m_a.iter()).map(|(s, a)| [1.0 / s, 1.0 / (s + a)]).collect();
+        RiserLine { props, n, l0: l_nom.clone(), l_nom, c_ax, kb, m_s, m_a, v_fk, w_steel, ea, k_ax, inv_m }
     }
 
     pub fn scratch(&self) -> RiserScratch {
@@ -375,11 +378,15 @@ impl RiserLine {
     /// M = (m_s + m_x)·I + m_a·(I − τ τᵀ) and an extra isotropic mass `m_x` (e.g. the LMRP).
     #[inline]
     pub fn accel(&self, i: usize, f: [f64; 2], tau: [f64; 2], m_x: f64) -> [f64; 2] {
-        let m_t = self.m_s[i] + m_x;
-        let m_n = m_t + self.m_a[i];
+        let (it, inn) = if m_x == 0.0 {
+            (self.inv_m[i][0], self.inv_m[i][1])
+        } else {
+            let m_t = self.m_s[i] + m_x;
+            (1.0 / m_t, 1.0 / (m_t + self.m_a[i]))
+        };
         let ft = f[0] * tau[0] + f[1] * tau[1];
-        let c = 1.0 / m_t - 1.0 / m_n;
-        [f[0] / m_n + c * ft * tau[0], f[1] / m_n + c * ft * tau[1]]
+        let c = it - inn;
+        [f[0] * inn + c * ft * tau[0], f[1] * inn + c * ft * tau[1]]
     }
 
     /// Kinetic energy of node i with the anisotropic mass.

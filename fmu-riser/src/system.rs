@@ -69,6 +69,8 @@ pub struct Params {
     pub rho: f64,
     pub g: f64,
     pub depth: f64,
+    /// ambient temperature [K] (not used by the mechanics; shared with the tensioner)
+    pub t_amb: f64,
     pub sea: SeaKind,
     pub wave_height: f64,
     pub wave_period: f64,
@@ -146,6 +148,7 @@ impl Default for Params {
             rho: 1025.0,
             g: 9.80665,
             depth: 100.0,
+            t_amb: 293.15,
             sea: SeaKind::Calm,
             wave_height: 2.0,
             wave_period: 10.0,
@@ -472,6 +475,7 @@ impl Params {
         }
         for (name, v) in [
             ("wave_phase", self.wave_phase),
+            ("t_amb", self.t_amb),
             ("ramp_start", self.ramp_start),
             ("current_surface", self.current_surface),
             ("z_lfj", self.z_lfj),
@@ -1489,5 +1493,47 @@ mod tests {
         let period = (cross[cross.len() - 1] - cross[0]) / (cross.len() - 1) as f64;
         eprintln!("pitch period (coupled, with riser and mooring): {period:.3} s over {} cycles; C55 {:.3e} N·m/rad", cross.len() - 1, m.spar.c55);
         assert!((period - 10.0).abs() > 1.5);
+    }
+
+    /// A steady current in +x (0.25 m/s at MWL, linear to 0 at the seabed), calm sea, connected:
+    /// the drag bows the riser downstream. With the top guided on the platform and the bottom
+    /// latched, a string under ≈ 300 kN with q ≈ ½ρC_dD·U² ≈ 16 N/m near the top deflects by
+    /// O(q·L²/(8T)) ≈ 5 cm: the mid node must bow to +x of the ring–LFJ chord by 1 mm … 0.5 m,
+    /// and the LFJ angle
+    /// (bottom segment against the vertical, positive towards +x) must be positive.
+    #[test]
+    fn current_bows_riser_downstream() {
+        let mut p = Params::default();
+        p.current_surface = 0.25;
+        p.ramp_start = 0.0;
+        p.ramp_duration = 5.0;
+        p.t_disconnect = f64::INFINITY;
+        let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
+        let mut tens = SpringTensioner::new(p.tension_start, p.y0);
+        run(&mut m, 0.0, 0.002, 20_000, Some(&mut tens), |_, _| {});
+        let n = p.n_segments;
+        // bow relative to the chord between the ring and the LFJ (the platform drifts downstream)
+        let x_mid = m.s.pos[n / 2][0] - 0.5 * (m.s.pos[0][0] + m.s.pos[n][0]);
+        let o = m.outputs();
+        eprintln!("current: mid-node bow {x_mid:.4} m, platform surge {:.4} m, LFJ {:.3} deg, UFJ {:.3} deg", o.platform_surge, o.lfj_angle.to_degrees(), o.ufj_angle.to_degrees());
+        assert!(x_mid > 1e-3 && x_mid < 0.5);
+        assert!(o.lfj_angle > 0.0);
+    }
+
+    /// An irregular (JONSWAP) sea runs through the same interface: the wave elevation output is
+    /// non-zero once ramped and the state stays finite.
+    #[test]
+    fn jonswap_sea_runs() {
+        let mut p = Params::default();
+        p.sea = SeaKind::Jonswap;
+        p.n_components = 50;
+        p.ramp_start = 0.0;
+        p.ramp_duration = 2.0;
+        p.t_disconnect = f64::INFINITY;
+        let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
+        let mut tens = SpringTensioner::new(p.tension_start, p.y0);
+        let mut max_eta: f64 = 0.0;
+        run(&mut m, 0.0, 0.002, 2500, Some(&mut tens), |_, o| max_eta = max_eta.max(o.wave_elevation.abs()));
+        assert!(max_eta > 0.05 && max_eta < 4.0 * p.hs, "max elevation {max_eta}");
     }
 }
