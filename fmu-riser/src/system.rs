@@ -331,6 +331,8 @@ struct State {
     f_moor: [f64; 3],
     /// attachment–ring distance at the last evaluation [m]
     dist: f64,
+    /// wire-force input used by the last evaluation (Force coupling)
+    wire_force_used: f64,
     fluid: FluidGrid,
     moor: MooringLin,
     out: Outputs,
@@ -352,6 +354,7 @@ impl State {
         self.mooring_work = o.mooring_work;
         self.f_moor = o.f_moor;
         self.dist = o.dist;
+        self.wire_force_used = o.wire_force_used;
         self.fluid.k = o.fluid.k;
         for s in 0..2 {
             self.fluid.nodes[s].clone_from(&o.fluid.nodes[s]);
@@ -681,6 +684,7 @@ impl RiserPlatform {
             mooring_work: 0.0,
             f_moor: [fx_m, fz_m, my_m],
             dist: d0,
+            wire_force_used: p.tension_start,
             fluid: FluidGrid::default(),
             moor: MooringLin::default(),
             out: Outputs::default(),
@@ -702,7 +706,8 @@ impl RiserPlatform {
             stack_mass,
             stack_submerged_weight,
             s,
-            inputs: Inputs::default(),
+            // the static state: wire force = tension_start (used in Force coupling)
+            inputs: Inputs { wire_force: p.tension_start, ..Inputs::default() },
             payout_base: 0.0,
             t_comm: t_start,
             backup: State::default(),
@@ -916,6 +921,7 @@ impl RiserPlatform {
             CouplingMode::PayoutRate => wire_tension(p.wire_ea, p.wire_damping, d, d_dot, l_w, self.inputs.payout_rate),
             CouplingMode::Force => self.inputs.wire_force.max(0.0),
         };
+        self.s.wire_force_used = self.inputs.wire_force;
         let mut f_es = endstop_force(p.endstop_k, p.endstop_d, p.closed_length, d, d_dot);
         self.s.contacts.update(f_es > 0.0);
         let net = t_w - f_es; // along u on the ring, −u on the platform at the attachment
@@ -1068,8 +1074,13 @@ impl RiserPlatform {
             PayoutMode::Rate => self.s.payout,
             PayoutMode::DriftFree => self.inputs.payout,
         };
-        if self.p.payout_mode == PayoutMode::DriftFree && self.p.coupling == CouplingMode::PayoutRate {
-            // the wire length may jump at the communication point: refresh the accelerations
+        // an input that jumps at the communication point (the drift-free payout, the wire force
+        // in Force coupling) invalidates the stored accelerations: refresh them
+        let jump = match self.p.coupling {
+            CouplingMode::PayoutRate => (self.payout_base - self.s.payout).abs() > 1e-12,
+            CouplingMode::Force => self.inputs.wire_force != self.s.wire_force_used,
+        };
+        if jump {
             self.vpred.clone_from(&self.s.vel);
             self.eval(t)?;
         }
@@ -1535,5 +1546,49 @@ mod tests {
         let mut max_eta: f64 = 0.0;
         run(&mut m, 0.0, 0.002, 2500, Some(&mut tens), |_, o| max_eta = max_eta.max(o.wave_elevation.abs()));
         assert!(max_eta > 0.05 && max_eta < 4.0 * p.hs, "max elevation {max_eta}");
+    }
+
+    /// Drift-free payout: L_w = L_w0 + payout_in + rate·(t − t_comm). Feeding payout_in = r·(t − t0)
+    /// with rate r reproduces the integrated-rate mode (same wire length at every internal time up
+    /// to the rounding of the two sums, ~1e-16·t/h relative), so the outputs agree to 1e-9.
+    #[test]
+    fn drift_free_payout_matches_integrated_rate() {
+        let mut p = Params::default();
+        p.t_disconnect = f64::INFINITY;
+        let r = 0.05;
+        let mut res = Vec::new();
+        for mode in [PayoutMode::Rate, PayoutMode::DriftFree] {
+            let mut pp = p.clone();
+            pp.payout_mode = mode;
+            let mut m = RiserPlatform::new(pp, 0.0).unwrap();
+            for k in 0..2000 {
+                let t = k as f64 * 0.001;
+                m.set_inputs(Inputs { payout_rate: r, payout: r * t, ..Default::default() });
+                m.step(t, 0.001).unwrap();
+            }
+            res.push(m.outputs());
+        }
+        let (a, b) = (&res[0], &res[1]);
+        assert!((a.winch_payout - 0.1).abs() < 1e-12 && (b.winch_payout - 0.1).abs() < 1e-12);
+        assert!((a.winch_tension - b.winch_tension).abs() < 1e-9 * p.tension_start);
+        // paying out 0.1 m slackens the wire: the tension must have dropped
+        assert!(a.winch_tension < p.tension_start);
+    }
+
+    /// Force coupling (kinematic–kinetic): the input wire force replaces the winch spring. With
+    /// the static tension as input in calm water the state stays static (as in
+    /// `calm_static_state_stays_static`) and the output tension is the input force.
+    #[test]
+    fn force_coupling_holds_static_state() {
+        let mut p = Params::default();
+        p.t_disconnect = f64::INFINITY;
+        p.coupling = CouplingMode::Force;
+        let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
+        m.set_inputs(Inputs { wire_force: p.tension_start, ..Default::default() });
+        let mut max_v: f64 = 0.0;
+        run(&mut m, 0.0, 0.001, 5000, None, |_, o| max_v = max_v.max(o.winch_velocity.abs()));
+        let o = m.outputs();
+        assert_eq!(o.winch_tension, p.tension_start);
+        assert!(max_v < 1e-6 && o.platform_heave.abs() < 1e-6, "v {max_v}, heave {}", o.platform_heave);
     }
 }
