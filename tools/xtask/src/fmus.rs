@@ -1,16 +1,11 @@
-//! The FMUs this repository produces.
-
-use fmi2::{Model, ModelDescription};
+//! The FMUs this repository produces. Their descriptions come from each crate's
+//! `<id>_md` example: xtask cannot link the FMU crates (each exports the same fmi2* symbols).
 
 pub struct Fmu {
     pub id: &'static str,
     pub package: &'static str,
-    pub description: fn() -> ModelDescription,
 }
 
 pub fn all() -> Vec<Fmu> {
-    vec![
-        Fmu { id: dat_tensioner::fmu::MODEL_IDENTIFIER, package: "fmu-tensioner", description: dat_tensioner::fmu::TensionerFmu::model_description },
-        Fmu { id: riser_platform::fmu::MODEL_IDENTIFIER, package: "fmu-riser", description: riser_platform::fmu::RiserFmu::model_description },
-    ]
+    vec![Fmu { id: "dat_tensioner", package: "fmu-tensioner" }, Fmu { id: "riser_platform", package: "fmu-riser" }]
 }

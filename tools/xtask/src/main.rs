@@ -5,7 +5,7 @@
 //! - `demo`  `fmu`, build the master, run examples/waves-2m.ssd into out/waves-2m/, plot it
 
 use anyhow::{bail, Context, Result};
-use fmi2::description::{Causality, ModelDescription, VarKind};
+use fmi2::description::{ModelDescription, VarKind};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -72,20 +72,26 @@ units are SI. Can get/set and serialize its state; variable communication step s
 /// Build the release cdylibs and package every FMU.
 fn fmu() -> Result<()> {
     let mut build = cargo();
-    build.args(["build", "--release"]);
+    build.args(["build", "--release", "--lib"]);
     for f in fmus::all() {
-        build.args(["-p", f.package]);
+        build.args(["-p", f.package, "--example", &format!("{}_md", f.id)]);
     }
     run(&mut build)?;
     let root = root();
     let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
     for f in fmus::all() {
-        let md = (f.description)();
+        let exe = target.join("release").join("examples").join(format!("{}_md", f.id));
+        let out = Command::new(&exe).output().with_context(|| format!("running {}", exe.display()))?;
+        if !out.status.success() {
+            bail!("{} failed: {}", exe.display(), String::from_utf8_lossy(&out.stderr));
+        }
+        let xml_text = String::from_utf8(out.stdout)?;
+        let md = ModelDescription::from_xml(&xml_text).with_context(|| format!("reading the generated description of {}", f.id))?;
         let problems = md.check();
         if !problems.is_empty() {
             bail!("the modelDescription of {} has problems:\n  {}", f.id, problems.join("\n  "));
         }
-        let xml = md.to_xml();
+        let xml = xml_text;
         let committed = root.join("modelDescription").join(format!("{}.xml", f.id));
         std::fs::create_dir_all(committed.parent().unwrap())?;
         std::fs::write(&committed, &xml).with_context(|| format!("writing {}", committed.display()))?;
@@ -171,7 +177,6 @@ fn figures() -> Result<()> {
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let _ = Causality::Input; // the description types are used by the documentation generator
     match args.first().map(String::as_str) {
         Some("fmu") => fmu(),
         Some("test") => test(),

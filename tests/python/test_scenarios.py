@@ -1,0 +1,115 @@
+"""The paper's scenarios (SPEC.md 5.1) run by `cosim` and the behaviours of SPEC.md 5.2 items 1-3
+asserted on the results (issue 4, item 7).
+
+Each scenario runs once per session over the full [-8, 80] s at the examples' default scheme and step.
+"Contacts" counts both end-stop elements: the cylinder's own stops (tensioner.endstop.contacts) and the
+riser-side end-stop arrangement between tension ring and attachment (riser.endstop.contacts), which is
+the paper's end-stop element.
+"""
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+
+COSIM = os.environ.get("COSIM_BIN", str(ROOT / "target" / "release" / "cosim"))
+T_DISCONNECT = 20.0
+T0_GAS = 293.15
+
+
+@pytest.fixture(scope="session")
+def results(tmp_path_factory):
+    cache = {}
+
+    def get(name):
+        if name not in cache:
+            out = tmp_path_factory.mktemp(name)
+            subprocess.run([COSIM, "run", str(ROOT / "examples" / f"{name}.ssd"), "--output", str(out), "--quiet"],
+                           check=True, cwd=ROOT)
+            d = np.genfromtxt(out / "results.csv", delimiter=",", names=True, deletechars="")
+            cache[name] = d
+        return cache[name]
+
+    return get
+
+
+def split(d):
+    i = np.searchsorted(d["time"], T_DISCONNECT)
+    return i
+
+
+def contacts(d, i):
+    c = d["tensioner.endstop.contacts"] + d["riser.endstop.contacts"]
+    return c[i] - c[0], c[-1] - c[i]
+
+
+def test_calm_disconnect(results):
+    """SPEC 5.2-1 (paper Figs. 6, 7)."""
+    d = results("calm-disconnect")
+    i = split(d)
+    before, after = contacts(d, i)
+    assert before == 0
+    assert after >= 2, "the piston hits the cap-end stop several times"
+    y = d["tensioner.piston.stroke"]
+    assert y[i - 1] == pytest.approx(1.5, abs=1e-3) and y[-1] < 0.05, "retracts and comes to rest on the cap-end stop"
+    assert np.max(np.abs(d["tensioner.piston.velocity"][-1000:])) < 1e-3
+    assert d["tensioner.hpv.p"][-1] < d["tensioner.hpv.p"][0], "p_H falls"
+    assert d["tensioner.lpv.p"][-1] > d["tensioner.lpv.p"][0], "p_L rises"
+    tl, th = d["tensioner.lpv.T"], d["tensioner.hpv.T"]
+    k = np.argmax(tl)
+    assert tl[k] > T0_GAS + 10 and tl[-1] < tl[k] - 0.5 * (tl[k] - T0_GAS), "T_L rises, then decays towards 20 C"
+    m = np.argmin(th)
+    assert th[m] < T0_GAS - 0.5 and th[-1] > th[m], "T_H falls, then climbs back"
+    top = d["riser.riser.top_tension"]
+    assert top[i:].min() < 0, "the riser top goes into compression at the first hit"
+    assert 0 < top[-1] < top[i - 1], "settles at a tension below the connected value"
+    az = d["riser.platform.accel_z"]
+    assert np.max(np.abs(az[i:])) > 10 * max(np.max(np.abs(az[:i])), 1e-3), "hits show as spikes in platform motion"
+    assert d["riser.lmrp.z"][-1] > d["riser.lmrp.z"][0] + 0.5, "the LMRP rises"
+
+
+@pytest.mark.parametrize("name", ["waves-2m", "waves-2m-current"])
+def test_waves_2m(results, name):
+    """SPEC 5.2-2 (paper Fig. 8): compensating mode while connected, a few cap-end hits after the
+    disconnect, then at rest; flex-joint angles vary with the waves (and the current)."""
+    d = results(name)
+    i = split(d)
+    before, after = contacts(d, i)
+    assert before == 0, "no end-stop contact while connected"
+    assert after >= 1
+    assert d["tensioner.piston.stroke"][-1] < 0.05
+    for a in ("riser.ufj.angle", "riser.lfj.angle"):
+        assert np.degrees(np.ptp(d[a][: i])) > 0.5
+
+
+def test_current_shifts_the_flex_joint_angles(results):
+    a, b = results("waves-2m"), results("waves-2m-current")
+    i = split(a)
+    assert abs(np.mean(b["riser.lfj.angle"][:i]) - np.mean(a["riser.lfj.angle"][:i])) > np.radians(0.05)
+
+
+def test_waves_3_5m(results):
+    """SPEC 5.2-3 (paper Fig. 9): the piston hits the gland end while connected, on a crest, and the
+    cylinder force spikes there."""
+    d = results("waves-3.5m")
+    i = split(d)
+    y = d["tensioner.piston.stroke"][:i]
+    assert y.max() >= 3.0, "reaches the gland-end stop while connected"
+    assert d["tensioner.endstop.contacts"][i] > 0
+    k = np.argmax(y)
+    assert d["riser.platform.heave"][k] > 0, "on a crest (platform up)"
+    f = d["tensioner.cylinder.force"][:i]
+    assert f.max() > f[0] * 1.05, "the cylinder force spikes"
+
+
+def test_arv_holds_the_recoil(results):
+    """Beyond the paper: with the anti-recoil valve the retraction is throttled to about 0.5 m/s and the
+    piston does not slam into the cap-end stop."""
+    d = results("calm-disconnect-arv")
+    i = split(d)
+    v = d["tensioner.piston.velocity"][i:]
+    assert v.min() > -1.0
+    plain = results("calm-disconnect")
+    assert v.min() > 0.5 * plain["tensioner.piston.velocity"][i:].min()
