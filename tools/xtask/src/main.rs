@@ -3,13 +3,17 @@
 //! - `fmu`   build the release cdylibs, write `target/fmu/<id>.fmu` and `modelDescription/<id>.xml`
 //! - `test`  `fmu`, every Rust test (release), then the FMPy cross-check in a venv under target/
 //! - `demo`  `fmu`, build the master, run examples/waves-2m.ssd into out/waves-2m/, plot it
+//! - `study` the coupling study → docs/coupling-study.md (tools/study/study.py)
+//! - `bench` the benchmarks → docs/benchmarks.md (tools/study/bench.py)
 
 use anyhow::{bail, Context, Result};
 use fmi2::description::{ModelDescription, VarKind};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod bench;
 mod fmus;
+mod study;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).expect("tools/xtask is two levels below the root").to_path_buf()
@@ -182,9 +186,11 @@ fn main() -> Result<()> {
         Some("test") => test(),
         Some("demo") => demo(),
         Some("figures") => figures(),
+        Some("study") => study::run(),
+        Some("bench") => bench::run(),
         Some("venv") => venv().map(|p| println!("{}", p.display())),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|test|demo|figures|venv>\n  fmu   build and package the FMUs into target/fmu/\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  figures  run the five scenarios and copy their plots to docs/img/\n  venv  create the Python venv with the pinned FMPy and print its python");
+            eprintln!("usage: cargo xtask <fmu|test|demo|figures|venv|study|bench>\n  fmu   build and package the FMUs into target/fmu/\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  figures  run the five scenarios and copy their plots to docs/img/\n  venv  create the Python venv with the pinned FMPy and print its python\n  study coupling study (SPEC §6) → docs/coupling-study.md, docs/img/study-*.png (--reuse: keep unchanged runs)\n  bench benchmarks of the five scenarios and the FMPy master → docs/benchmarks.md");
             std::process::exit(2)
         }
     }
