@@ -14,6 +14,9 @@ fn main() {
         p.sea = SeaKind::Regular;
     }
     for a in std::env::args() {
+        if let Some(v) = a.strip_prefix("moor=") {
+            p.mooring_dt = v.parse().expect("moor=<seconds>");
+        }
         if let Some(v) = a.strip_prefix("dt=") {
             p.dt_internal = v.parse().expect("dt=<seconds>");
         }

@@ -21,9 +21,11 @@
 //!   keel on a fixed time grid (`fluid_dt`, default 10 ms, positions at the sampling instant) and
 //!   interpolated linearly in time: the interpolation error (ω·Δt)²/8 ≈ 5e-6 at T = 10 s. Hull
 //!   strips use their nominal depth and the platform's surge position.
-//! * Mooring: the quasi-static catenary is solved on the same grid (Newton, warm-started) together
-//!   with its 3×3 stiffness by forward differences; in between, the force is its first-order
-//!   Taylor expansion in (x, z, θ). Its work is accumulated to give the mooring potential in
+//! * Mooring: the quasi-static catenary is solved every `mooring_dt` (default 50 ms; Newton,
+//!   warm-started) together with its 3×3 stiffness (`Mooring::stiffness`, central differences);
+//!   in between, the force is its first-order Taylor expansion in (x, z, θ) (the platform moves
+//!   a few cm in 50 ms; the second-order remainder ~½·|∂K/∂q|·Δq² is negligible against the
+//!   line tensions). Its work is accumulated to give the mooring potential in
 //!   [`RiserPlatform::energy`].
 //! * Time step: Gershgorin bound on the axial/contact stiffness over the node masses gives
 //!   ω_max; dt = 0.5·(2/ω_max)·(√(1 + ζ²) − ζ) with ζ the damping ratio of the stiffest node
@@ -117,6 +119,8 @@ pub struct Params {
     pub spar_ca: f64,
     pub spar_ca_end: f64,
     pub spar_cd_end: f64,
+    /// additional linear heave damping, fraction of critical (see `SparParams`)
+    pub spar_heave_damping: f64,
     pub spar_strips: usize,
     /// mooring spread; its rho, g and depth are overridden by the values above
     pub mooring: MooringParams,
@@ -137,8 +141,10 @@ pub struct Params {
     pub payout_mode: PayoutMode,
     /// internal step [s], 0 = automatic
     pub dt_internal: f64,
-    /// sampling interval of the fluid kinematics and the mooring solution [s]
+    /// sampling interval of the fluid kinematics [s]
     pub fluid_dt: f64,
+    /// interval between mooring solves (first-order Taylor model in between) [s]
+    pub mooring_dt: f64,
 }
 
 impl Default for Params {
@@ -189,6 +195,7 @@ impl Default for Params {
             spar_ca: 1.0,
             spar_ca_end: 0.6,
             spar_cd_end: 0.6,
+            spar_heave_damping: 0.05,
             spar_strips: 12,
             mooring: MooringParams::default(),
             z_attachment: 10.5,
@@ -207,6 +214,7 @@ impl Default for Params {
             payout_mode: PayoutMode::Rate,
             dt_internal: 0.0,
             fluid_dt: 0.01,
+            mooring_dt: 0.05,
         }
     }
 }
@@ -408,8 +416,9 @@ pub struct RiserPlatform {
 }
 
 /// Fraction of the explicit stability bound used for the automatic internal step
-/// (ω_max·dt ≤ 1.3 < 2 for velocity Verlet).
-const SAFETY: f64 = 0.65;
+/// (Gershgorin ω_max·dt ≤ 1.5 < 2 for velocity Verlet; in the reference run the contact phase
+/// stays stable up to ≈ 1.5× the automatic step).
+const SAFETY: f64 = 0.75;
 
 fn perr(field: &str, reason: impl Into<String>) -> ParamError {
     ParamError { field: field.to_string(), reason: reason.into() }
@@ -418,7 +427,7 @@ fn perr(field: &str, reason: impl Into<String>) -> ParamError {
 impl Params {
     /// Check every field; the error names the field and why.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let positive: [(&str, f64); 27] = [
+        let positive: [(&str, f64); 28] = [
             ("rho", self.rho),
             ("g", self.g),
             ("depth", self.depth),
@@ -438,6 +447,7 @@ impl Params {
             ("endstop_k", self.endstop_k),
             ("guide_stiffness", self.guide_stiffness),
             ("fluid_dt", self.fluid_dt),
+            ("mooring_dt", self.mooring_dt),
             ("spar_freeboard", self.spar_freeboard),
             ("wave_period", self.wave_period),
             ("tp", self.tp),
@@ -467,6 +477,7 @@ impl Params {
             ("spar_ca", self.spar_ca),
             ("spar_ca_end", self.spar_ca_end),
             ("spar_cd_end", self.spar_cd_end),
+            ("spar_heave_damping", self.spar_heave_damping),
             ("wire_damping", self.wire_damping),
             ("endstop_d", self.endstop_d),
             ("guide_damping", self.guide_damping),
@@ -567,6 +578,7 @@ impl Params {
             ca: self.spar_ca,
             ca_end: self.spar_ca_end,
             cd_end: self.spar_cd_end,
+            heave_damping_ratio: self.spar_heave_damping,
             rho: self.rho,
             g: self.g,
             n_strips: self.spar_strips,
@@ -815,6 +827,10 @@ impl RiserPlatform {
         (((tau - self.t_start) / self.p.fluid_dt) + 1e-9).floor() as i64
     }
 
+    fn mooring_index(&self, tau: f64) -> i64 {
+        (((tau - self.t_start) / self.p.mooring_dt) + 1e-9).floor() as i64
+    }
+
     /// Update the fluid samples for time tau and interpolate into the work buffers.
     fn update_fluid(&mut self, tau: f64) -> (FluidPoint, f64) {
         let k = self.grid_index(tau);
@@ -846,7 +862,7 @@ impl RiserPlatform {
 
     /// Re-solve the mooring and its stiffness when tau enters a new grid interval.
     fn update_mooring(&mut self, tau: f64) -> Result<(), StepError> {
-        let k = self.grid_index(tau);
+        let k = self.mooring_index(tau);
         if self.s.moor.k == Some(k) {
             return Ok(());
         }
@@ -855,21 +871,16 @@ impl RiserPlatform {
             return Err(StepError::Diverged { t: tau, what: format!("platform at x = {} m, z = {} m, pitch = {} rad", q[0], q[1], q[2]) });
         }
         let merr = |e: crate::mooring::MooringError| StepError::Mooring { t: tau, message: e.to_string() };
+        // central-difference stiffness K = −∂F/∂q (ends with a solve at q), then the force at q
+        let kmat = self.mooring.stiffness(q[0], q[1], q[2]).map_err(merr)?;
         let f0 = self.mooring.forces(q[0], q[1], q[2]).map_err(merr)?;
         let f0 = [f0.0, f0.1, f0.2];
-        let steps = [1e-3, 1e-3, 1e-5];
         let mut jac = [[0.0; 3]; 3];
-        for j in 0..3 {
-            let mut qp = q;
-            qp[j] += steps[j];
-            let fp = self.mooring.forces(qp[0], qp[1], qp[2]).map_err(merr)?;
-            let fp = [fp.0, fp.1, fp.2];
-            for i in 0..3 {
-                jac[i][j] = (fp[i] - f0[i]) / steps[j];
+        for i in 0..3 {
+            for j in 0..3 {
+                jac[i][j] = -kmat[i][j];
             }
         }
-        // leave the warm start at the expansion point
-        let _ = self.mooring.forces(q[0], q[1], q[2]);
         self.s.moor = MooringLin { k: Some(k), q0: q, f0, jac };
         Ok(())
     }
@@ -1272,7 +1283,7 @@ mod tests {
     /// `energy()` (the mooring through its accumulated work), so velocity Verlet keeps the total
     /// within O((ω dt)²) of the start; the platform/riser modes excited here have ω dt < 0.01,
     /// the anisotropic riser added mass is non-Hamiltonian only to second order in the ~1e-4
-    /// rotations, and the mooring's Taylor model (re-expanded every 10 ms, forward-difference
+    /// rotations, and the mooring's Taylor model (re-expanded every 50 ms, central-difference
     /// stiffness) adds a path-dependence of order |Δq|·|∂K| per update. Tolerance: 1 % of the
     /// injected kinetic energy.
     #[test]
@@ -1286,6 +1297,7 @@ mod tests {
         p.lmrp_cda_lateral = 0.0;
         p.spar_cd = 0.0;
         p.spar_cd_end = 0.0;
+        p.spar_heave_damping = 0.0;
         p.wire_damping = 0.0;
         p.endstop_d = 0.0;
         p.guide_damping = 0.0;
@@ -1486,6 +1498,7 @@ mod tests {
         p.t_disconnect = f64::INFINITY;
         p.spar_cd = 0.0;
         p.spar_cd_end = 0.0;
+        p.spar_heave_damping = 0.0;
         let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
         m.s.qd[2] = 0.002;
         m.eval(0.0).unwrap();
