@@ -28,7 +28,7 @@
 //!   line tensions). Its work is accumulated to give the mooring potential in
 //!   [`RiserPlatform::energy`].
 //! * Time step: Gershgorin bound on the axial/contact stiffness over the node masses gives
-//!   ω_max; dt = 0.5·(2/ω_max)·(√(1 + ζ²) − ζ) with ζ the damping ratio of the stiffest node
+//!   ω_max; dt = 0.75·(2/ω_max)·(√(1 + ζ²) − ζ) with ζ the damping ratio of the stiffest node
 //!   (segment + wire + guide damping), unless `dt_internal` > 0. A communication step in which
 //!   the ring may reach the end stop uses the (smaller) bound that includes the end-stop spring
 //!   and damper. Each communication step is split into ⌈h/dt⌉ equal substeps.
@@ -462,7 +462,7 @@ impl Params {
                 return Err(perr(name, format!("= {v} must be finite and > 0")));
             }
         }
-        let non_negative: [(&str, f64); 17] = [
+        let non_negative: [(&str, f64); 18] = [
             ("riser_cd", self.riser_cd),
             ("riser_ca", self.riser_ca),
             ("riser_cd_axial", self.riser_cd_axial),
