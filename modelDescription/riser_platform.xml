@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="riser_platform" guid="{7fb896e8-ee77-7ec3-69f9-4501f3e8610e}" description="Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, SPEC.md section 3." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="riser_platform" guid="{af15a656-a4b1-2262-fa8e-f726ff9b1c93}" description="Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, SPEC.md section 3." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="riser_platform" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -187,145 +187,148 @@
     <ScalarVariable name="spar.Cd_end" valueReference="38" description="Keel drag coefficient (heave)" causality="parameter" variability="fixed">
       <Real unit="1" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="mooring.anchor_radius" valueReference="39" description="Horizontal distance of the anchors from the spar axis" causality="parameter" variability="fixed">
+    <ScalarVariable name="spar.heave_damping" valueReference="39" description="Additional linear heave damping, fraction of critical (radiation and viscous damping strip theory leaves out)" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="mooring.anchor_radius" valueReference="40" description="Horizontal distance of the anchors from the spar axis" causality="parameter" variability="fixed">
       <Real unit="m" start="400.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mooring.fairlead_radius" valueReference="40" description="Fairlead radius in the body frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="mooring.fairlead_radius" valueReference="41" description="Fairlead radius in the body frame" causality="parameter" variability="fixed">
       <Real unit="m" start="5.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mooring.fairlead_z" valueReference="41" description="Fairlead height in the body frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="mooring.fairlead_z" valueReference="42" description="Fairlead height in the body frame" causality="parameter" variability="fixed">
       <Real unit="m" start="-8.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mooring.length" valueReference="42" description="Unstretched length of each mooring line" causality="parameter" variability="fixed">
+    <ScalarVariable name="mooring.length" valueReference="43" description="Unstretched length of each mooring line" causality="parameter" variability="fixed">
       <Real unit="m" start="440.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mooring.mass_per_length" valueReference="43" description="Mooring chain mass per length in air" causality="parameter" variability="fixed">
+    <ScalarVariable name="mooring.mass_per_length" valueReference="44" description="Mooring chain mass per length in air" causality="parameter" variability="fixed">
       <Real unit="kg/m" start="115.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mooring.steel_density" valueReference="44" description="Mooring chain steel density (for its submerged weight)" causality="parameter" variability="fixed">
+    <ScalarVariable name="mooring.steel_density" valueReference="45" description="Mooring chain steel density (for its submerged weight)" causality="parameter" variability="fixed">
       <Real unit="kg/m3" start="7850.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mooring.EA" valueReference="45" description="Axial stiffness of each mooring line" causality="parameter" variability="fixed">
+    <ScalarVariable name="mooring.EA" valueReference="46" description="Axial stiffness of each mooring line" causality="parameter" variability="fixed">
       <Real unit="N" start="500000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mooring.azimuth0" valueReference="46" description="Azimuth of the first mooring line (the others follow at equal spacing)" causality="parameter" variability="fixed">
+    <ScalarVariable name="mooring.azimuth0" valueReference="47" description="Azimuth of the first mooring line (the others follow at equal spacing)" causality="parameter" variability="fixed">
       <Real unit="rad" displayUnit="deg" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cylinder.z_attachment" valueReference="47" description="Height of the cylinder&apos;s drill-floor attachment in the body frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="cylinder.z_attachment" valueReference="48" description="Height of the cylinder&apos;s drill-floor attachment in the body frame" causality="parameter" variability="fixed">
       <Real unit="m" start="10.5"/>
     </ScalarVariable>
-    <ScalarVariable name="cylinder.closed_length" valueReference="48" description="Attachment-to-ring distance with the cylinder fully retracted" causality="parameter" variability="fixed">
+    <ScalarVariable name="cylinder.closed_length" valueReference="49" description="Attachment-to-ring distance with the cylinder fully retracted" causality="parameter" variability="fixed">
       <Real unit="m" start="4.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cylinder.stroke" valueReference="49" description="Cylinder stroke S (shared with the tensioner)" causality="parameter" variability="fixed">
+    <ScalarVariable name="cylinder.stroke" valueReference="50" description="Cylinder stroke S (shared with the tensioner)" causality="parameter" variability="fixed">
       <Real unit="m" start="3.0"/>
     </ScalarVariable>
-    <ScalarVariable name="cylinder.y0" valueReference="50" description="Start stroke y0 (shared with the tensioner)" causality="parameter" variability="fixed">
+    <ScalarVariable name="cylinder.y0" valueReference="51" description="Start stroke y0 (shared with the tensioner)" causality="parameter" variability="fixed">
       <Real unit="m" start="1.5"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.EA" valueReference="51" description="Axial stiffness EA of the winch wire standing in for the cylinder" causality="parameter" variability="fixed">
+    <ScalarVariable name="winch.EA" valueReference="52" description="Axial stiffness EA of the winch wire standing in for the cylinder" causality="parameter" variability="fixed">
       <Real unit="N" start="100000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.damping" valueReference="52" description="Axial damping of the winch wire" causality="parameter" variability="fixed">
+    <ScalarVariable name="winch.damping" valueReference="53" description="Axial damping of the winch wire" causality="parameter" variability="fixed">
       <Real unit="N.s/m" start="20000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.tension_start" valueReference="53" description="Static wire tension at the start (link it to tensioner.cylinder.force_start)" causality="parameter" variability="fixed">
+    <ScalarVariable name="winch.tension_start" valueReference="54" description="Static wire tension at the start (link it to tensioner.cylinder.force_start)" causality="parameter" variability="fixed">
       <Real unit="N" start="374000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="endstop.k" valueReference="54" description="Stiffness of the ring-attachment end-stop contact" causality="parameter" variability="fixed">
+    <ScalarVariable name="endstop.k" valueReference="55" description="Stiffness of the ring-attachment end-stop contact" causality="parameter" variability="fixed">
       <Real unit="N/m" start="1000000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="endstop.d" valueReference="55" description="Damping of the ring-attachment end-stop contact" causality="parameter" variability="fixed">
+    <ScalarVariable name="endstop.d" valueReference="56" description="Damping of the ring-attachment end-stop contact" causality="parameter" variability="fixed">
       <Real unit="N.s/m" start="1000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="guide.stiffness" valueReference="56" description="Lateral stiffness keeping the tension ring on the platform axis" causality="parameter" variability="fixed">
+    <ScalarVariable name="guide.stiffness" valueReference="57" description="Lateral stiffness keeping the tension ring on the platform axis" causality="parameter" variability="fixed">
       <Real unit="N/m" start="100000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="guide.damping" valueReference="57" description="Lateral damping of the ring guide" causality="parameter" variability="fixed">
+    <ScalarVariable name="guide.damping" valueReference="58" description="Lateral damping of the ring guide" causality="parameter" variability="fixed">
       <Real unit="N.s/m" start="30000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="disconnect.time" valueReference="58" description="Time of the LMRP disconnect (or the disconnect input, whichever first)" causality="parameter" variability="fixed">
+    <ScalarVariable name="disconnect.time" valueReference="59" description="Time of the LMRP disconnect (or the disconnect input, whichever first)" causality="parameter" variability="fixed">
       <Real unit="s" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.dt_internal" valueReference="59" description="Internal integration step; 0 = automatic from the stability bound" causality="parameter" variability="fixed">
+    <ScalarVariable name="solver.dt_internal" valueReference="60" description="Internal integration step; 0 = automatic from the stability bound" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.fluid_dt" valueReference="60" description="Sampling interval of wave kinematics and mooring solution" causality="parameter" variability="fixed">
+    <ScalarVariable name="solver.fluid_dt" valueReference="61" description="Sampling interval of wave kinematics and mooring solution" causality="parameter" variability="fixed">
       <Real unit="s" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.payout_rate" valueReference="61" description="Winch payout rate (connect tensioner.piston.velocity)" causality="input">
+    <ScalarVariable name="winch.payout_rate" valueReference="62" description="Winch payout rate (connect tensioner.piston.velocity)" causality="input">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.payout" valueReference="62" description="Payout since start for drift-free mode (connect tensioner.piston.payout)" causality="input">
+    <ScalarVariable name="winch.payout" valueReference="63" description="Payout since start for drift-free mode (connect tensioner.piston.payout)" causality="input">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.force" valueReference="63" description="Wire force applied between attachment and ring (kinematic-kinetic mode, connect tensioner.rod.force_out)" causality="input">
+    <ScalarVariable name="winch.force" valueReference="64" description="Wire force applied between attachment and ring (kinematic-kinetic mode, connect tensioner.rod.force_out)" causality="input">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.tension" valueReference="64" description="Wire tension (connect to tensioner.rod.force)" causality="output">
+    <ScalarVariable name="winch.tension" valueReference="65" description="Wire tension (connect to tensioner.rod.force)" causality="output">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.accel" valueReference="65" description="Rod-end extension acceleration along the wire" causality="output">
+    <ScalarVariable name="winch.accel" valueReference="66" description="Rod-end extension acceleration along the wire" causality="output">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.velocity" valueReference="66" description="Rod-end extension velocity along the wire (kinematic-kinetic mode output)" causality="output">
+    <ScalarVariable name="winch.velocity" valueReference="67" description="Rod-end extension velocity along the wire (kinematic-kinetic mode output)" causality="output">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="winch.payout_used" valueReference="67" description="Payout the wire has used since the start" causality="output">
+    <ScalarVariable name="winch.payout_used" valueReference="68" description="Payout the wire has used since the start" causality="output">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="platform.surge" valueReference="68" description="Platform surge" causality="output">
+    <ScalarVariable name="platform.surge" valueReference="69" description="Platform surge" causality="output">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="platform.heave" valueReference="69" description="Platform heave" causality="output">
+    <ScalarVariable name="platform.heave" valueReference="70" description="Platform heave" causality="output">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="platform.pitch" valueReference="70" description="Platform pitch" causality="output">
+    <ScalarVariable name="platform.pitch" valueReference="71" description="Platform pitch" causality="output">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="platform.accel_z" valueReference="71" description="Vertical acceleration of the platform at the cylinder attachment" causality="output">
+    <ScalarVariable name="platform.accel_z" valueReference="72" description="Vertical acceleration of the platform at the cylinder attachment" causality="output">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="riser.top_tension" valueReference="72" description="Effective tension in the top riser segment (negative in compression)" causality="output">
+    <ScalarVariable name="riser.top_tension" valueReference="73" description="Effective tension in the top riser segment (negative in compression)" causality="output">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="endstop.force" valueReference="73" description="Compressive end-stop contact force between ring and attachment" causality="output">
+    <ScalarVariable name="endstop.force" valueReference="74" description="Compressive end-stop contact force between ring and attachment" causality="output">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="lmrp.x" valueReference="74" description="LMRP (bottom node) horizontal position" causality="output">
+    <ScalarVariable name="lmrp.x" valueReference="75" description="LMRP (bottom node) horizontal position" causality="output">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="lmrp.z" valueReference="75" description="LMRP (bottom node, LFJ) height" causality="output">
+    <ScalarVariable name="lmrp.z" valueReference="76" description="LMRP (bottom node, LFJ) height" causality="output">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="lmrp.vz" valueReference="76" description="LMRP vertical velocity" causality="output">
+    <ScalarVariable name="lmrp.vz" valueReference="77" description="LMRP vertical velocity" causality="output">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="lmrp.clearance" valueReference="77" description="LMRP bottom above the BOP top" causality="output">
+    <ScalarVariable name="lmrp.clearance" valueReference="78" description="LMRP bottom above the BOP top" causality="output">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="connector.force" valueReference="78" description="LMRP connector force while latched (0 after the disconnect)" causality="output">
+    <ScalarVariable name="connector.force" valueReference="79" description="LMRP connector force while latched (0 after the disconnect)" causality="output">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="ufj.angle" valueReference="79" description="Upper flex joint angle" causality="output">
+    <ScalarVariable name="ufj.angle" valueReference="80" description="Upper flex joint angle" causality="output">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="lfj.angle" valueReference="80" description="Lower flex joint angle" causality="output">
+    <ScalarVariable name="lfj.angle" valueReference="81" description="Lower flex joint angle" causality="output">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="wave.elevation" valueReference="81" description="Wave elevation at the platform" causality="output">
+    <ScalarVariable name="wave.elevation" valueReference="82" description="Wave elevation at the platform" causality="output">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="platform.hull_mass" valueReference="82" description="Hull mass from ballasting at the given draft in the static state" causality="calculatedParameter" variability="fixed">
+    <ScalarVariable name="platform.hull_mass" valueReference="83" description="Hull mass from ballasting at the given draft in the static state" causality="calculatedParameter" variability="fixed">
       <Real unit="kg"/>
     </ScalarVariable>
-    <ScalarVariable name="riser.stack_mass" valueReference="83" description="Mass of the disconnected stack (riser steel + LMRP)" causality="calculatedParameter" variability="fixed">
+    <ScalarVariable name="riser.stack_mass" valueReference="84" description="Mass of the disconnected stack (riser steel + LMRP)" causality="calculatedParameter" variability="fixed">
       <Real unit="kg"/>
     </ScalarVariable>
-    <ScalarVariable name="riser.stack_submerged_weight" valueReference="84" description="Submerged weight of the disconnected stack" causality="calculatedParameter" variability="fixed">
+    <ScalarVariable name="riser.stack_submerged_weight" valueReference="85" description="Submerged weight of the disconnected stack" causality="calculatedParameter" variability="fixed">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.dt_used" valueReference="85" description="Internal integration step in use" causality="calculatedParameter" variability="fixed">
+    <ScalarVariable name="solver.dt_used" valueReference="86" description="Internal integration step in use" causality="calculatedParameter" variability="fixed">
       <Real unit="s"/>
     </ScalarVariable>
     <ScalarVariable name="waves.kind" valueReference="0" description="Sea state: 0 = calm, 1 = regular Airy waves, 2 = irregular JONSWAP" causality="parameter" variability="fixed">
@@ -364,7 +367,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="65"/>
       <Unknown index="66"/>
       <Unknown index="67"/>
       <Unknown index="68"/>
@@ -382,11 +384,11 @@
       <Unknown index="80"/>
       <Unknown index="81"/>
       <Unknown index="82"/>
-      <Unknown index="95"/>
-      <Unknown index="97"/>
+      <Unknown index="83"/>
+      <Unknown index="96"/>
+      <Unknown index="98"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="65"/>
       <Unknown index="66"/>
       <Unknown index="67"/>
       <Unknown index="68"/>
@@ -408,8 +410,9 @@
       <Unknown index="84"/>
       <Unknown index="85"/>
       <Unknown index="86"/>
-      <Unknown index="95"/>
-      <Unknown index="97"/>
+      <Unknown index="87"/>
+      <Unknown index="96"/>
+      <Unknown index="98"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

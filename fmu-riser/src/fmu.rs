@@ -98,6 +98,7 @@ static REALS: &[Real<RiserFmu>] = &[
     param!("spar.Ca", "1", "Hull added-mass coefficient (Morison strips)", spar_ca),
     param!("spar.Ca_end", "1", "Keel added-mass coefficient (heave)", spar_ca_end),
     param!("spar.Cd_end", "1", "Keel drag coefficient (heave)", spar_cd_end),
+    param!("spar.heave_damping", "1", "Additional linear heave damping, fraction of critical (radiation and viscous damping strip theory leaves out)", spar_heave_damping),
     param!("mooring.anchor_radius", "m", "Horizontal distance of the anchors from the spar axis", mooring.anchor_radius),
     param!("mooring.fairlead_radius", "m", "Fairlead radius in the body frame", mooring.fairlead_radius),
     param!("mooring.fairlead_z", "m", "Fairlead height in the body frame", mooring.fairlead_z),

@@ -29,6 +29,10 @@ pub struct SparParams {
     pub ca: f64,
     pub ca_end: f64,
     pub cd_end: f64,
+    /// Additional linear heave damping as a fraction of critical, ζ·2·√(C33·(m + a33)): the radiation
+    /// and viscous (strake, keel-edge) damping that strip theory leaves out (a usual practice for
+    /// spars; SPEC.md §5 leaves it open).
+    pub heave_damping_ratio: f64,
     pub rho: f64,
     pub g: f64,
     /// number of Morison strips along the draft
@@ -43,6 +47,8 @@ pub struct Spar {
     pub m: [[f64; 3]; 3],
     pub m_inv: [[f64; 3]; 3],
     pub a33: f64,
+    /// additional linear heave damping [N·s/m]
+    pub c_heave: f64,
     pub area: f64,
     pub volume: f64,
     pub c33: f64,
@@ -107,7 +113,8 @@ impl Spar {
         let n = p.n_strips.max(1);
         let strip_dz = d / n as f64;
         let strip_z = (0..n).map(|k| -d + (k as f64 + 0.5) * strip_dz).collect();
-        Some(Spar { p, mass, m, m_inv, a33, area, volume, c33, c55, strip_z, strip_dz })
+        let c_heave = p.heave_damping_ratio * 2.0 * (c33 * (mass + a33)).sqrt();
+        Some(Spar { p, mass, m, m_inv, a33, area, volume, c33, c55, c_heave, strip_z, strip_dz })
     }
 
     /// Keel depth (body frame).
@@ -132,7 +139,11 @@ impl Spar {
             f[2] += z * fx;
         }
         let wr = keel.w - qd[1];
-        f[1] += p_keel * self.area + 0.5 * p.rho * p.cd_end * self.area * wr.abs() * wr;
+        // Keel: Froude–Krylov (dynamic pressure on the keel area) + the Morison added-mass inertia
+        // a33·ẇ on the fluid acceleration (the same (1 + C_a) split as the strips; −a33·z̈ is in
+        // the mass matrix) + keel drag. Without the a33·ẇ term the heave RAO at 10 s is 1.41
+        // instead of the 1.2 of SPEC.md §5.
+        f[1] += p_keel * self.area + self.a33 * keel.dw + 0.5 * p.rho * p.cd_end * self.area * wr.abs() * wr - self.c_heave * qd[1];
         f
     }
 
@@ -183,6 +194,7 @@ mod tests {
             ca: 1.0,
             ca_end: 0.6,
             cd_end: 0.0,
+            heave_damping_ratio: 0.0,
             rho: 1025.0,
             g: 9.80665,
             n_strips: 12,
@@ -202,12 +214,14 @@ mod tests {
     }
 
     /// Velocity-Verlet heave-only run (surge/pitch untouched since the forcing is vertical).
-    fn run_heave(s: &Spar, z0: f64, w0: f64, dt: f64, steps: usize, p_amp: f64, omega: f64, mut obs: impl FnMut(f64, f64)) {
+    #[allow(clippy::too_many_arguments)]
+    fn run_heave(s: &Spar, z0: f64, w0: f64, dt: f64, steps: usize, p_amp: f64, dw_amp: f64, omega: f64, mut obs: impl FnMut(f64, f64)) {
         let mut q = [0.0, z0, 0.0];
         let mut qd = [0.0, w0, 0.0];
         let force = |t: f64, q: [f64; 3], qd: [f64; 3]| {
             let pk = p_amp * (omega * t).cos();
-            let mut f = s.forces(q, qd, None, FluidPoint::default(), pk);
+            let keel = FluidPoint { dw: dw_amp * (omega * t).cos(), ..Default::default() };
+            let mut f = s.forces(q, qd, None, keel, pk);
             // remove the static offset (this test hull is ballasted to float free: ρ∇ = m)
             f[1] -= s.p.rho * s.p.g * s.volume - s.mass * s.p.g;
             s.accel(f)
@@ -240,7 +254,7 @@ mod tests {
         let t_exact = 2.0 * std::f64::consts::PI * ((m + a33) / (p.rho * p.g * Spar::area(&p))).sqrt();
         let mut cross = Vec::new();
         let mut prev = (0.0, 0.1);
-        run_heave(&s, 0.1, 0.0, 1e-3, 60_000, 0.0, 0.0, |t, z| {
+        run_heave(&s, 0.1, 0.0, 1e-3, 60_000, 0.0, 0.0, 0.0, |t, z| {
             if prev.1 < 0.0 && z >= 0.0 {
                 cross.push(prev.0 + (-prev.1) / (z - prev.1) * (t - prev.0));
             }
@@ -252,8 +266,9 @@ mod tests {
         assert!(err < 1e-4);
     }
 
-    /// Heave RAO in a regular wave (drag off) from the keel Froude–Krylov force:
-    /// F = ρ g a·A·cosh(k(h − d))/cosh(kh) → Z/a = ρ g A·cosh(k(h−d))/cosh(kh) / (C33 − ω²(m + a33)).
+    /// Heave RAO in a regular wave (drag off) from the keel Froude–Krylov force and the keel's
+    /// added-mass inertia on the fluid acceleration ẇ = −ω²a·sinh(k(h − d))/sinh(kh)·cos ωt:
+    /// F/a = ρgA·cosh(k(h − d))/cosh(kh) − a33·ω²·sinh(k(h − d))/sinh(kh), Z/a = (F/a)/(C33 − ω²(m + a33)).
     /// Started on the particular solution (z(0) = Z, ż(0) = 0 for a cos forcing) there are no free
     /// oscillations to beat with; the measured amplitude differs only by the integrator's
     /// O((ωdt)²) ≈ 1e-6 error. Tolerance 1e-3.
@@ -267,9 +282,10 @@ mod tests {
         let omega = 2.0 * std::f64::consts::PI / 10.0;
         let k = wave_number(omega, h, p.g);
         let p_amp = p.rho * p.g * a * (k * (h - p.draft)).cosh() / (k * h).cosh();
-        let rao = p_amp * s.area / (s.c33 - omega * omega * s.m[1][1]);
+        let dw_amp = -omega * omega * a * (k * (h - p.draft)).sinh() / (k * h).sinh();
+        let rao = (p_amp * s.area + s.a33 * dw_amp) / (s.c33 - omega * omega * s.m[1][1]);
         let mut zmax: f64 = 0.0;
-        run_heave(&s, rao * a, 0.0, 1e-3, 100_000, p_amp, omega, |_, z| zmax = zmax.max(z.abs()));
+        run_heave(&s, rao * a, 0.0, 1e-3, 100_000, p_amp, dw_amp, omega, |_, z| zmax = zmax.max(z.abs()));
         let err = (zmax / a - rao).abs() / rao;
         eprintln!("spar heave RAO at T=10 s: exact {rao:.4}, measured {:.4}, rel err {err:.2e}", zmax / a);
         assert!(err < 1e-3);

@@ -195,7 +195,7 @@ impl Default for Params {
             spar_ca: 1.0,
             spar_ca_end: 0.6,
             spar_cd_end: 0.6,
-            spar_heave_damping: 0.05,
+            spar_heave_damping: 0.1,
             spar_strips: 12,
             mooring: MooringParams::default(),
             z_attachment: 10.5,
