@@ -1604,4 +1604,25 @@ mod tests {
         assert_eq!(o.winch_tension, p.tension_start);
         assert!(max_v < 1e-6 && o.platform_heave.abs() < 1e-6, "v {max_v}, heave {}", o.platform_heave);
     }
+
+    /// FMU-state round trip (the fmi2 layer snapshots the model with bincode): a model restored
+    /// from its bytes mid-run (waves, disconnect, end-stop contacts ahead) continues exactly like
+    /// the original, byte for byte; the skipped scratch buffers are rebuilt on the first step.
+    #[test]
+    fn bincode_snapshot_round_trip_is_exact() {
+        let mut p = Params::default();
+        p.sea = SeaKind::Regular;
+        p.t_disconnect = 0.5;
+        let mut a = RiserPlatform::new(p.clone(), 0.0).unwrap();
+        let mut ta = SpringTensioner::new(p.tension_start, p.y0);
+        run(&mut a, 0.0, 0.001, 300, Some(&mut ta), |_, _| {});
+        let bytes = bincode::serialize(&a).unwrap();
+        let mut b: RiserPlatform = bincode::deserialize(&bytes).unwrap();
+        assert_eq!(bytes, bincode::serialize(&b).unwrap());
+        let mut tb = ta.clone();
+        run(&mut a, 0.3, 0.001, 2000, Some(&mut ta), |_, _| {});
+        run(&mut b, 0.3, 0.001, 2000, Some(&mut tb), |_, _| {});
+        assert!(a.outputs().disconnected);
+        assert_eq!(bincode::serialize(&a).unwrap(), bincode::serialize(&b).unwrap());
+    }
 }
