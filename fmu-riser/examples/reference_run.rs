@@ -2,7 +2,7 @@
 //! [−8, 80] s stepped as 88 000 calls of step(t, 0.001), the payout following a stand-in spring
 //! tensioner. Prints the wall time and a few outputs.
 //!
-//! cargo run -p fmu-riser --release --example reference_run [calm]
+//! cargo run -p fmu-riser --release --example reference_run [calm|jonswap] [dt=<s>] [moor=<s>]
 use riser_platform::standin::SpringTensioner;
 use riser_platform::system::{Inputs, Params, RiserPlatform, SeaKind};
 use std::time::Instant;
@@ -12,6 +12,9 @@ fn main() {
     let mut p = Params::default();
     if !calm {
         p.sea = SeaKind::Regular;
+    }
+    if std::env::args().any(|a| a == "jonswap") {
+        p.sea = SeaKind::Jonswap;
     }
     for a in std::env::args() {
         if let Some(v) = a.strip_prefix("moor=") {
