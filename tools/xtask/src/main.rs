@@ -104,6 +104,44 @@ fn fmu() -> Result<()> {
         fmi2::package::write_fmu(&out, &xml, &lib, f.id, &documentation(&md), &[])?;
         say(&format!("wrote {} and {}", out.display(), committed.display()));
     }
+    ssp_archives(&root, &target)
+}
+
+/// Pack each scenario of examples/ as an SSP 1.0 archive target/ssp/<name>.ssp: SystemStructure.ssd
+/// at the root with the component sources pointing into resources/, and the FMUs in resources/.
+fn ssp_archives(root: &Path, target: &Path) -> Result<()> {
+    use std::io::Write;
+    let dir = target.join("ssp");
+    std::fs::create_dir_all(&dir)?;
+    for e in std::fs::read_dir(root.join("examples"))? {
+        let p = e?.path();
+        if p.extension().map(|x| x != "ssd").unwrap_or(true) {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p)?;
+        let mut ssd = text.clone();
+        let mut fmus = Vec::new();
+        for f in fmus::all() {
+            let from = format!("source=\"../target/fmu/{}.fmu\"", f.id);
+            if ssd.contains(&from) {
+                ssd = ssd.replace(&from, &format!("source=\"resources/{}.fmu\"", f.id));
+                fmus.push(f.id);
+            }
+        }
+        let name = p.file_stem().unwrap().to_string_lossy().to_string();
+        let out = dir.join(format!("{}.ssp", name));
+        let file = std::fs::File::create(&out).with_context(|| format!("creating {}", out.display()))?;
+        let mut zip = zip::ZipWriter::new(file);
+        let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
+        zip.start_file("SystemStructure.ssd", opts)?;
+        zip.write_all(ssd.as_bytes())?;
+        for id in fmus {
+            zip.start_file(format!("resources/{}.fmu", id), opts)?;
+            zip.write_all(&std::fs::read(target.join("fmu").join(format!("{}.fmu", id)))?)?;
+        }
+        zip.finish()?;
+    }
+    say(&format!("wrote the scenario archives to {}", dir.display()));
     Ok(())
 }
 
