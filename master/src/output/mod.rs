@@ -52,29 +52,100 @@ pub fn selected(globs: &[String], name: &str) -> bool {
 
 /// Writes `results.csv` rows as the run goes (every `every`-th communication point and the
 /// last one). Booleans are written as 0/1 so that every column is numeric.
+/// One recorded value.
+enum Cell {
+    F(f64),
+    I(i32),
+    S(String),
+}
+
+enum Msg {
+    Row(Vec<Cell>),
+    Flush(std::sync::mpsc::SyncSender<std::io::Result<()>>),
+}
+
+/// Writes results.csv. The simulation thread only reads the values (grouped fmi2Get calls) and hands
+/// each row to a writer thread that formats and writes it, so on a machine with two cores the text
+/// formatting (most of the cost of a full-resolution CSV) runs beside the co-simulation instead of
+/// after each step.
 pub struct Recorder {
-    writer: csv::Writer<std::io::BufWriter<std::fs::File>>,
+    tx: Option<std::sync::mpsc::SyncSender<Msg>>,
+    writer: Option<std::thread::JoinHandle<std::io::Result<()>>>,
     columns: Vec<Column>,
     every: u64,
     iterations_column: bool,
     rows: u64,
     /// grouped reads: for each slave, (vrs, column indices) per type
     groups: Vec<(usize, VarType, Vec<u32>, Vec<usize>)>,
-    row: Vec<String>,
     last_written: Option<u64>,
     n_steps: u64,
+    buf_f: Vec<f64>,
+    buf_i: Vec<i32>,
+    buf_b: Vec<bool>,
+}
+
+fn write_cell(w: &mut impl std::io::Write, c: &Cell) -> std::io::Result<()> {
+    match c {
+        Cell::F(x) => {
+            if *x == 0.0 {
+                w.write_all(b"0")
+            } else {
+                write!(w, "{}", x)
+            }
+        }
+        Cell::I(i) => write!(w, "{}", i),
+        Cell::S(s) => {
+            if s.contains([',', '"', '\n', '\r']) {
+                write!(w, "\"{}\"", s.replace('"', "\"\""))
+            } else {
+                w.write_all(s.as_bytes())
+            }
+        }
+    }
+}
+
+fn writer_thread(file: std::fs::File, rx: std::sync::mpsc::Receiver<Msg>) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+    let mut result = Ok(());
+    for msg in rx {
+        match msg {
+            Msg::Row(cells) => {
+                if result.is_err() {
+                    continue;
+                }
+                let mut r = Ok(());
+                for (k, c) in cells.iter().enumerate() {
+                    if k > 0 {
+                        r = r.and_then(|_| w.write_all(b","));
+                    }
+                    r = r.and_then(|_| write_cell(&mut w, c));
+                }
+                result = r.and_then(|_| w.write_all(b"\n"));
+            }
+            Msg::Flush(ack) => {
+                let r = match &result {
+                    Ok(()) => w.flush(),
+                    Err(e) => Err(std::io::Error::new(e.kind(), e.to_string())),
+                };
+                let _ = ack.send(r);
+            }
+        }
+    }
+    result.and_then(|_| w.flush())
 }
 
 impl Recorder {
     pub fn create(path: &Path, columns: Vec<Column>, every: u64, iterations_column: bool, n_steps: u64) -> std::io::Result<Recorder> {
         let f = std::fs::File::create(path)?;
-        let mut writer = csv::Writer::from_writer(std::io::BufWriter::new(f));
-        let mut header = vec!["time".to_string()];
-        header.extend(columns.iter().map(|c| c.header.clone()));
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Msg>(4096);
+        let writer = std::thread::Builder::new().name("results.csv".into()).spawn(move || writer_thread(f, rx))?;
+        let mut header = vec![Cell::S("time".to_string())];
+        header.extend(columns.iter().map(|c| Cell::S(c.header.clone())));
         if iterations_column {
-            header.push("cosim.iterations".into());
+            header.push(Cell::S("cosim.iterations".into()));
         }
-        writer.write_record(&header).map_err(std::io::Error::other)?;
+        tx.send(Msg::Row(header)).map_err(|_| std::io::Error::other("the results writer stopped"))?;
         let mut groups: Vec<(usize, VarType, Vec<u32>, Vec<usize>)> = Vec::new();
         for (k, c) in columns.iter().enumerate() {
             match groups.iter_mut().find(|g| g.0 == c.slave && g.1 == c.ty) {
@@ -85,8 +156,20 @@ impl Recorder {
                 None => groups.push((c.slave, c.ty, vec![c.vr], vec![k])),
             }
         }
-        let row = vec![String::new(); columns.len()];
-        Ok(Recorder { writer, columns, every: every.max(1), iterations_column, rows: 0, groups, row, last_written: None, n_steps })
+        Ok(Recorder {
+            tx: Some(tx),
+            writer: Some(writer),
+            columns,
+            every: every.max(1),
+            iterations_column,
+            rows: 0,
+            groups,
+            last_written: None,
+            n_steps,
+            buf_f: Vec::new(),
+            buf_i: Vec::new(),
+            buf_b: Vec::new(),
+        })
     }
 
     pub fn columns(&self) -> &[Column] {
@@ -105,53 +188,78 @@ impl Recorder {
         if self.last_written == Some(info.step_index) {
             return Ok(());
         }
+        let n = self.columns.len();
+        let mut row: Vec<Cell> = Vec::with_capacity(n + 2);
+        row.push(Cell::F(info.time));
+        row.extend((0..n).map(|_| Cell::I(0)));
         for (slave, ty, vrs, idx) in &self.groups {
             let s = &mut slaves[*slave];
             match ty {
                 VarType::Real => {
-                    let mut v = vec![0.0; vrs.len()];
-                    s.get_real(vrs, &mut v).map_err(|e| e.to_string())?;
-                    for (k, x) in idx.iter().zip(v) {
-                        self.row[*k] = format_f64(x);
+                    self.buf_f.resize(vrs.len(), 0.0);
+                    s.get_real(vrs, &mut self.buf_f).map_err(|e| e.to_string())?;
+                    for (k, x) in idx.iter().zip(&self.buf_f) {
+                        row[*k + 1] = Cell::F(*x);
                     }
                 }
                 VarType::Integer => {
-                    let mut v = vec![0; vrs.len()];
-                    s.get_integer(vrs, &mut v).map_err(|e| e.to_string())?;
-                    for (k, x) in idx.iter().zip(v) {
-                        self.row[*k] = x.to_string();
+                    self.buf_i.resize(vrs.len(), 0);
+                    s.get_integer(vrs, &mut self.buf_i).map_err(|e| e.to_string())?;
+                    for (k, x) in idx.iter().zip(&self.buf_i) {
+                        row[*k + 1] = Cell::I(*x);
                     }
                 }
                 VarType::Boolean => {
-                    let mut v = vec![false; vrs.len()];
-                    s.get_boolean(vrs, &mut v).map_err(|e| e.to_string())?;
-                    for (k, x) in idx.iter().zip(v) {
-                        self.row[*k] = (x as i32).to_string();
+                    self.buf_b.resize(vrs.len(), false);
+                    s.get_boolean(vrs, &mut self.buf_b).map_err(|e| e.to_string())?;
+                    for (k, x) in idx.iter().zip(&self.buf_b) {
+                        row[*k + 1] = Cell::I(*x as i32);
                     }
                 }
                 VarType::String => {
                     let v = s.get_string(vrs).map_err(|e| e.to_string())?;
                     for (k, x) in idx.iter().zip(v) {
-                        self.row[*k] = x;
+                        row[*k + 1] = Cell::S(x);
                     }
                 }
             }
         }
-        let mut rec = Vec::with_capacity(self.row.len() + 2);
-        rec.push(format_f64(info.time));
-        rec.extend(self.row.iter().cloned());
         if self.iterations_column {
-            rec.push(info.iterations.to_string());
+            row.push(Cell::I(info.iterations as i32));
         }
-        self.writer.write_record(&rec).map_err(|e| e.to_string())?;
+        let tx = self.tx.as_ref().ok_or("the results file is already closed")?;
+        tx.send(Msg::Row(row)).map_err(|_| "the results writer stopped (disk full or file removed?)".to_string())?;
         self.rows += 1;
         self.last_written = Some(info.step_index);
         Ok(())
     }
 
-    /// Flushes everything written so far to disk.
+    /// Writes everything recorded so far to disk (waits for the writer thread).
     pub fn flush(&mut self) -> std::io::Result<()> {
-        self.writer.flush()
+        let Some(tx) = &self.tx else { return Ok(()) };
+        let (ack_tx, ack_rx) = std::sync::mpsc::sync_channel(1);
+        if tx.send(Msg::Flush(ack_tx)).is_err() {
+            return self.finish();
+        }
+        match ack_rx.recv() {
+            Ok(r) => r,
+            Err(_) => self.finish(),
+        }
+    }
+
+    /// Closes the file: waits for the writer thread and reports its first error.
+    pub fn finish(&mut self) -> std::io::Result<()> {
+        self.tx = None;
+        match self.writer.take() {
+            Some(h) => h.join().unwrap_or_else(|_| Err(std::io::Error::other("the results writer panicked"))),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        let _ = self.finish();
     }
 }
 
