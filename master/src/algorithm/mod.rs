@@ -514,7 +514,9 @@ fn apply_real_input(
 ) -> Result<(), SlaveError> {
     let target = l.to.slave;
     let cap = caps[target];
-    let deriv_order = if cap.can_interpolate_inputs { order.min(cap.max_output_derivative_order) } else { 0 };
+    // FMI 2.0 §4.2.1: canInterpolateInputs alone says that fmi2SetRealInputDerivatives has an effect
+    // (maxOutputDerivativeOrder is about fmi2GetRealOutputDerivatives and does not limit inputs).
+    let deriv_order = if cap.can_interpolate_inputs { order.min(2) } else { 0 };
     if order == 0 || deriv_order == 0 {
         // zero-order hold: the polynomial's mean over [t_n, t_n + h]
         let mean = c[0] + c[1] * h / 2.0 + c[2] * h * h / 3.0;

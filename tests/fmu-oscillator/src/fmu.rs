@@ -85,7 +85,9 @@ impl Model for OscillatorFmu {
         );
         if let Some(cs) = md.co_simulation.as_mut() {
             cs.can_interpolate_inputs = true;
-            cs.max_output_derivative_order = 2;
+            // Input derivatives up to order 2 are accepted (canInterpolateInputs); output
+            // derivatives are not provided, so maxOutputDerivativeOrder stays 0.
+            cs.max_output_derivative_order = 0;
         }
         let d = Params::default();
         md.model_variables = vec![
