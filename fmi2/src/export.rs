@@ -248,7 +248,9 @@ impl<M: Model> Instance<M> {
 
 /// Run `f` behind a panic barrier: a panic never unwinds into the host; it is reported as fmi2Fatal
 /// (through the instance's logger when there is one).
-pub fn guard<M: Model>(c: fmi2Component, func: &str, f: impl FnOnce(&mut Instance<M>) -> fmi2Status) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn guard<M: Model>(c: fmi2Component, func: &str, f: impl FnOnce(&mut Instance<M>) -> fmi2Status) -> fmi2Status {
     if c.is_null() {
         return fmi2Error;
     }
@@ -416,7 +418,9 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     }));
 }
 
-pub fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status {
     guard::<M>(c, "fmi2SetDebugLogging", |i| {
         if let Err(s) = i.check_state("fmi2SetDebugLogging", mask::ANY) {
             return s;
@@ -438,7 +442,9 @@ pub fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, 
     })
 }
 
-pub fn setup_experiment<M: Model>(c: fmi2Component, _tol_def: fmi2Boolean, _tol: f64, start: f64, stop_def: fmi2Boolean, stop: f64) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn setup_experiment<M: Model>(c: fmi2Component, _tol_def: fmi2Boolean, _tol: f64, start: f64, stop_def: fmi2Boolean, stop: f64) -> fmi2Status {
     guard::<M>(c, "fmi2SetupExperiment", |i| {
         if let Err(s) = i.check_state("fmi2SetupExperiment", mask::INST) {
             return s;
@@ -456,7 +462,9 @@ pub fn setup_experiment<M: Model>(c: fmi2Component, _tol_def: fmi2Boolean, _tol:
     })
 }
 
-pub fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2EnterInitializationMode", |i| {
         if let Err(s) = i.check_state("fmi2EnterInitializationMode", mask::INST) {
             return s;
@@ -472,7 +480,9 @@ pub fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
-pub fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2ExitInitializationMode", |i| {
         if let Err(s) = i.check_state("fmi2ExitInitializationMode", mask::INIT) {
             return s;
@@ -489,7 +499,9 @@ pub fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
-pub fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2Terminate", |i| {
         if let Err(s) = i.check_state("fmi2Terminate", mask::STEP | mask::FAIL) {
             return s;
@@ -499,7 +511,9 @@ pub fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
-pub fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2Reset", |i| {
         if let Err(s) = i.check_state("fmi2Reset", mask::ANY) {
             return s;
@@ -518,7 +532,9 @@ pub fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 
 macro_rules! getter {
     ($fname:ident, $cname:literal, $bt:expr, $t:ty, $get:ident, $conv:expr) => {
-        pub fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $t) -> fmi2Status {
+        /// # Safety
+        /// `c` must be null or a live instance; `vr` and `value` must hold `nvr` elements.
+        pub unsafe fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $t) -> fmi2Status {
             guard::<M>(c, $cname, |i| {
                 if let Err(s) = i.check_state($cname, mask::GET) {
                     return s;
@@ -545,7 +561,9 @@ getter!(get_real, "fmi2GetReal", BaseType::Real, fmi2Real, get_real, |v: f64| v)
 getter!(get_integer, "fmi2GetInteger", BaseType::Integer, fmi2Integer, get_integer, |v: i32| v);
 getter!(get_boolean, "fmi2GetBoolean", BaseType::Boolean, fmi2Boolean, get_boolean, |v: bool| if v { fmi2True } else { fmi2False });
 
-pub fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
     guard::<M>(c, "fmi2GetString", |i| {
         if let Err(s) = i.check_state("fmi2GetString", mask::GET) {
             return s;
@@ -574,7 +592,9 @@ pub fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr
 
 macro_rules! setter {
     ($fname:ident, $cname:literal, $bt:expr, $t:ty, $set:ident, $conv:expr) => {
-        pub fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $t) -> fmi2Status {
+        /// # Safety
+        /// `c` must be null or a live instance; `vr` and `value` must hold `nvr` elements.
+        pub unsafe fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $t) -> fmi2Status {
             guard::<M>(c, $cname, |i| {
                 if let Err(s) = i.check_state($cname, mask::SET) {
                     return s;
@@ -606,7 +626,9 @@ setter!(set_real, "fmi2SetReal", BaseType::Real, fmi2Real, set_real, |v: f64| v)
 setter!(set_integer, "fmi2SetInteger", BaseType::Integer, fmi2Integer, set_integer, |v: i32| v);
 setter!(set_boolean, "fmi2SetBoolean", BaseType::Boolean, fmi2Boolean, set_boolean, |v: i32| v != fmi2False);
 
-pub fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
     guard::<M>(c, "fmi2SetString", |i| {
         if let Err(s) = i.check_state("fmi2SetString", mask::SET) {
             return s;
@@ -635,7 +657,9 @@ pub fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr
     })
 }
 
-pub fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2GetFMUstate", |i| {
         if let Err(s) = i.check_state("fmi2GetFMUstate", mask::ANY) {
             return s;
@@ -659,7 +683,9 @@ pub fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fm
     })
 }
 
-pub fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2SetFMUstate", |i| {
         if let Err(s) = i.check_state("fmi2SetFMUstate", mask::ANY) {
             return s;
@@ -674,7 +700,9 @@ pub fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Sta
     })
 }
 
-pub fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2FreeFMUstate", |i| {
         if state.is_null() {
             return i.reject("fmi2FreeFMUstate", "FMUstate is null");
@@ -705,7 +733,9 @@ fn serialize_snapshot<M: Model>(i: &Instance<M>, s: &Snapshot<M>) -> Result<Vec<
     Ok(out)
 }
 
-pub fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     guard::<M>(c, "fmi2SerializedFMUstateSize", |i| {
         if size.is_null() || state.is_null() || !i.states.contains(&(state as usize)) {
             return i.reject("fmi2SerializedFMUstateSize", "size is null or FMUstate is not a state of this instance");
@@ -723,7 +753,9 @@ pub fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate
     })
 }
 
-pub fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
     guard::<M>(c, "fmi2SerializeFMUstate", |i| {
         if state.is_null() || !i.states.contains(&(state as usize)) {
             return i.reject("fmi2SerializeFMUstate", "FMUstate is not a state of this instance");
@@ -746,7 +778,9 @@ pub fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, buf:
     })
 }
 
-pub fn deserialize_fmu_state<M: Model>(c: fmi2Component, buf: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, buf: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2DeSerializeFMUstate", |i| {
         if state.is_null() {
             return i.reject("fmi2DeSerializeFMUstate", "FMUstate is null");
@@ -778,11 +812,15 @@ pub fn deserialize_fmu_state<M: Model>(c: fmi2Component, buf: *const fmi2Byte, s
     })
 }
 
-pub fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2GetDirectionalDerivative", |i| i.reject("fmi2GetDirectionalDerivative", "not supported (providesDirectionalDerivative=\"false\")"))
 }
 
-pub fn set_real_input_derivatives<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
     guard::<M>(c, "fmi2SetRealInputDerivatives", |i| {
         if let Err(s) = i.check_state("fmi2SetRealInputDerivatives", mask::SET) {
             return s;
@@ -808,11 +846,15 @@ pub fn set_real_input_derivatives<M: Model>(c: fmi2Component, vr: *const fmi2Val
     })
 }
 
-pub fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2GetRealOutputDerivatives", |i| i.reject("fmi2GetRealOutputDerivatives", "not supported (maxOutputDerivativeOrder=\"0\")"))
 }
 
-pub fn do_step<M: Model>(c: fmi2Component, t: f64, h: f64, _no_set_prior: fmi2Boolean) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn do_step<M: Model>(c: fmi2Component, t: f64, h: f64, _no_set_prior: fmi2Boolean) -> fmi2Status {
     guard::<M>(c, "fmi2DoStep", |i| {
         if let Err(s) = i.check_state("fmi2DoStep", mask::STEP) {
             return s;
@@ -846,11 +888,15 @@ pub fn do_step<M: Model>(c: fmi2Component, t: f64, h: f64, _no_set_prior: fmi2Bo
     })
 }
 
-pub fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2CancelStep", |i| i.reject("fmi2CancelStep", "not supported: doStep is synchronous (canRunAsynchronuously=\"false\")"))
 }
 
-pub fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
     guard::<M>(c, "fmi2GetStatus", |i| {
         if let Err(s) = i.check_state("fmi2GetStatus", mask::STATUS) {
             return s;
@@ -864,7 +910,9 @@ pub fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut 
     })
 }
 
-pub fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     guard::<M>(c, "fmi2GetRealStatus", |i| {
         if let Err(s) = i.check_state("fmi2GetRealStatus", mask::STATUS) {
             return s;
@@ -878,11 +926,15 @@ pub fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: 
     })
 }
 
-pub fn get_integer_status<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_integer_status<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2GetIntegerStatus", |i| i.reject("fmi2GetIntegerStatus", "no Integer status is defined for Co-Simulation in FMI 2.0"))
 }
 
-pub fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
     guard::<M>(c, "fmi2GetBooleanStatus", |i| {
         if let Err(s) = i.check_state("fmi2GetBooleanStatus", mask::STATUS) {
             return s;
@@ -896,7 +948,9 @@ pub fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, valu
     })
 }
 
-pub fn get_string_status<M: Model>(c: fmi2Component) -> fmi2Status {
+/// # Safety
+/// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
+pub unsafe fn get_string_status<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2GetStringStatus", |i| i.reject("fmi2GetStringStatus", "fmi2PendingStatus is not used: doStep is synchronous"))
 }
 

@@ -70,7 +70,7 @@ impl Element {
         let mut reader = Reader::from_str(text);
         let mut stack: Vec<Element> = Vec::new();
         let mut root: Option<Element> = None;
-        let err = |r: &Reader<&[u8]>, m: String| XmlError { position: r.buffer_position() as u64, message: m };
+        let err = |r: &Reader<&[u8]>, m: String| XmlError { position: r.buffer_position(), message: m };
         loop {
             let ev = reader.read_event().map_err(|e| err(&reader, e.to_string()))?;
             match ev {
@@ -138,11 +138,11 @@ fn start_to_element(reader: &Reader<&[u8]>, s: &BytesStart) -> Result<Element, X
     let name = String::from_utf8_lossy(s.name().as_ref()).into_owned();
     let mut el = Element::new(name);
     for a in s.attributes() {
-        let a = a.map_err(|e| XmlError { position: reader.buffer_position() as u64, message: e.to_string() })?;
+        let a = a.map_err(|e| XmlError { position: reader.buffer_position(), message: e.to_string() })?;
         let k = String::from_utf8_lossy(a.key.as_ref()).into_owned();
         let v = a
             .unescape_value()
-            .map_err(|e| XmlError { position: reader.buffer_position() as u64, message: e.to_string() })?
+            .map_err(|e| XmlError { position: reader.buffer_position(), message: e.to_string() })?
             .into_owned();
         el.attrs.push((k, v));
     }
