@@ -27,12 +27,12 @@ PY_WAVES_2M = ["riser.waves.kind=1", "riser.waves.height=2", "riser.waves.period
 
 def timed_rusage(cmd, cwd):
     t0 = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=cwd)
-    err = p.stderr.read().decode(errors="replace")
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, cwd=cwd)
+    out = p.stdout.read().decode(errors="replace")
     _, status, ru = os.wait4(p.pid, 0)
     wall = time.perf_counter() - t0
     p.returncode = os.waitstatus_to_exitcode(status)
-    return p.returncode, wall, ru.ru_maxrss / 1024.0, err, ru.ru_utime + ru.ru_stime
+    return p.returncode, wall, ru.ru_maxrss / 1024.0, out, ru.ru_utime + ru.ru_stime
 
 
 def machine():
@@ -92,13 +92,13 @@ def main():
     if not a.no_python:
         cmd = [sys.executable, str(ROOT / "tests" / "python" / "pymaster.py"), "--bench", "--fmu-dir", str(ROOT / "target" / "fmu"),
                "--step", "0.001", "--start", "-8", "--stop", "80"] + sum((["--set", s] for s in PY_WAVES_2M), [])
-        rc, wall, rss, err, cpu = timed_rusage(cmd + [], ROOT)
-        p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
-        if p.returncode == 0:
-            py = {"inner": json.loads(p.stdout.strip().splitlines()[-1])["wall_time_s"], "wall": wall, "rss": rss}
+        rc, wall, rss, out, cpu = timed_rusage(cmd, ROOT)
+        lines = [l for l in out.strip().splitlines() if l.startswith("{")]
+        if rc == 0 and lines:
+            py = {"inner": json.loads(lines[-1])["wall_time_s"], "wall": wall, "rss": rss}
             print(f"bench: pymaster waves-2m: {py['inner']:.1f} s", file=sys.stderr)
         else:
-            print(f"bench: pymaster failed: {p.stderr[-400:]}", file=sys.stderr)
+            print(f"bench: pymaster failed: {out[-400:]}", file=sys.stderr)
     write(a, rows, py, machine())
 
 
