@@ -76,6 +76,7 @@ class Runner:
     def __init__(self, cosim, work, reuse):
         self.cosim, self.work, self.reuse = cosim, Path(work), reuse
         self.n = 0
+        self.total = 0
         self.seconds = 0.0
 
     def run(self, key, scenario, direction, step, args, stop):
@@ -85,6 +86,7 @@ class Runner:
                "--step", repr(step), "--stop", repr(stop), "--vars", VARS,
                "--every", str(max(1, int(round(0.0005 / step))))] + list(args)
         stamp = out / "cmd.txt"
+        self.total += 1
         if not (self.reuse and meta.exists() and stamp.exists() and stamp.read_text() == " ".join(cmd)):
             out.mkdir(parents=True, exist_ok=True)
             t0 = time.perf_counter()
@@ -298,7 +300,8 @@ def write_doc(a, res, refs, refconv, long, stack_mass, stop_calm, wall_all, R):
     w("# Coupling study (SPEC.md §6)\n")
     w("Every number and figure in this file is produced by `cargo xtask study` (tools/study/study.py driving "
       "`target/release/cosim`); do not edit by hand. The command reran "
-      f"{R.n} co-simulations in {R.seconds:.0f} s ({wall_all:.0f} s in total with the analysis) on the machine "
+      f"{R.n} of its {R.total} co-simulations in {R.seconds:.0f} s ({wall_all:.0f} s in total with the analysis; a "
+      "full run without --reuse takes about 5 minutes) on the machine "
       "described in docs/benchmarks.md; raw results are kept in target/study/<run>/ (results.csv, run.json, cmd.txt).\n")
     y40, y80, T40, T80, dy = settle_check(long)
     w("## Set-up\n")
