@@ -934,7 +934,7 @@ impl RiserPlatform {
         };
         self.s.wire_force_used = self.inputs.wire_force;
         let mut f_es = endstop_force(p.endstop_k, p.endstop_d, p.closed_length, d, d_dot);
-        self.s.contacts.update(f_es > 0.0);
+        self.s.contacts.update_with_release(f_es > 0.0, d - p.closed_length, crate::winch::CONTACT_RELEASE_GAP);
         let net = t_w - f_es; // along u on the ring, −u on the platform at the attachment
         self.f[0][0] += net * u[0];
         self.f[0][1] += net * u[1];

@@ -70,7 +70,25 @@ impl ContactCounter {
         }
         self.in_contact = touching;
     }
+
+    /// Like [`update`](Self::update), but an episode ends only once the parts have separated by
+    /// more than `release` (the gap, positive when open): a ring resting on the stop and flickering
+    /// in and out of contact by micrometres is one contact, not hundreds.
+    pub fn update_with_release(&mut self, touching: bool, gap: f64, release: f64) {
+        if touching {
+            if !self.in_contact {
+                self.count = self.count.saturating_add(1);
+            }
+            self.in_contact = true;
+        } else if gap > release {
+            self.in_contact = false;
+        }
+    }
 }
+
+/// Separation that ends an end-stop contact episode [m] (1 mm: far above the micro-bounces of a
+/// resting ring, far below the decimetre rebounds of a real hit).
+pub const CONTACT_RELEASE_GAP: f64 = 1e-3;
 
 #[cfg(test)]
 mod tests {
@@ -118,5 +136,15 @@ mod tests {
             c.update(touching);
         }
         assert_eq!(c.count, 3);
+    }
+
+    /// With a release gap, flickering contact while resting counts once; a real rebound counts again.
+    #[test]
+    fn resting_flicker_is_one_contact() {
+        let mut c = ContactCounter::default();
+        for (touching, gap) in [(true, -1e-4), (false, 1e-6), (true, -1e-5), (false, 5e-4), (true, 0.0), (false, 0.05), (true, -1e-4)] {
+            c.update_with_release(touching, gap, CONTACT_RELEASE_GAP);
+        }
+        assert_eq!(c.count, 2);
     }
 }
