@@ -50,6 +50,8 @@ pub struct LogContext {
     pub quiet: bool,
     /// The last message the FMU logged (any status).
     pub last: Mutex<Option<String>>,
+    /// Set when `last` holds a message, so that clearing it before each call costs no lock.
+    pub has_last: std::sync::atomic::AtomicBool,
     /// Every message, when capture is on (tests).
     pub captured: Mutex<Vec<(i32, String)>>,
 }
@@ -87,6 +89,7 @@ pub unsafe extern "C" fn cosim_log_sink(env: *mut c_void, instance: *const c_cha
         if let Some(c) = ctx {
             if let Ok(mut l) = c.last.lock() {
                 *l = Some(msg.clone());
+                c.has_last.store(true, std::sync::atomic::Ordering::Release);
             }
             if let Ok(mut v) = c.captured.lock() {
                 if v.len() < 1000 {
@@ -391,7 +394,7 @@ impl Fmu {
     /// As [`Fmu::instantiate`], with an explicit GUID (tests use a wrong one).
     pub fn instantiate_with_guid(&self, name: &str, quiet: bool, logging_on: bool, guid: Option<&str>) -> Result<Instance, ImportError> {
         let api = self.api.clone().ok_or_else(|| ImportError::Load { path: self.path.clone(), message: "binary not loaded".into() })?;
-        let ctx = Box::new(LogContext { instance: name.to_string(), quiet, last: Mutex::new(None), captured: Mutex::new(Vec::new()) });
+        let ctx = Box::new(LogContext { instance: name.to_string(), quiet, last: Mutex::new(None), has_last: Default::default(), captured: Mutex::new(Vec::new()) });
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(cosim_fmi2_logger),
             allocateMemory: Some(cosim_fmi2_calloc),
@@ -455,8 +458,10 @@ impl Instance {
     }
 
     fn clear_last(&self) {
-        if let Ok(mut l) = self.ctx.last.lock() {
-            *l = None;
+        if self.ctx.has_last.swap(false, std::sync::atomic::Ordering::AcqRel) {
+            if let Ok(mut l) = self.ctx.last.lock() {
+                *l = None;
+            }
         }
     }
 

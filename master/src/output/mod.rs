@@ -59,8 +59,12 @@ enum Cell {
     S(String),
 }
 
+/// Rows are handed over in batches: one channel message (and at most one wake-up of the writer)
+/// per `BATCH` rows instead of per row.
+const BATCH: usize = 512;
+
 enum Msg {
-    Row(Vec<Cell>),
+    Rows(Vec<Vec<Cell>>),
     Flush(std::sync::mpsc::SyncSender<std::io::Result<()>>),
 }
 
@@ -82,6 +86,7 @@ pub struct Recorder {
     buf_f: Vec<f64>,
     buf_i: Vec<i32>,
     buf_b: Vec<bool>,
+    pending: Vec<Vec<Cell>>,
 }
 
 fn write_cell(w: &mut impl std::io::Write, c: &Cell) -> std::io::Result<()> {
@@ -110,18 +115,20 @@ fn writer_thread(file: std::fs::File, rx: std::sync::mpsc::Receiver<Msg>) -> std
     let mut result = Ok(());
     for msg in rx {
         match msg {
-            Msg::Row(cells) => {
-                if result.is_err() {
-                    continue;
-                }
-                let mut r = Ok(());
-                for (k, c) in cells.iter().enumerate() {
-                    if k > 0 {
-                        r = r.and_then(|_| w.write_all(b","));
+            Msg::Rows(rows) => {
+                for cells in rows {
+                    if result.is_err() {
+                        break;
                     }
-                    r = r.and_then(|_| write_cell(&mut w, c));
+                    let mut r = Ok(());
+                    for (k, c) in cells.iter().enumerate() {
+                        if k > 0 {
+                            r = r.and_then(|_| w.write_all(b","));
+                        }
+                        r = r.and_then(|_| write_cell(&mut w, c));
+                    }
+                    result = r.and_then(|_| w.write_all(b"\n"));
                 }
-                result = r.and_then(|_| w.write_all(b"\n"));
             }
             Msg::Flush(ack) => {
                 let r = match &result {
@@ -145,7 +152,7 @@ impl Recorder {
         if iterations_column {
             header.push(Cell::S("cosim.iterations".into()));
         }
-        tx.send(Msg::Row(header)).map_err(|_| std::io::Error::other("the results writer stopped"))?;
+        tx.send(Msg::Rows(vec![header])).map_err(|_| std::io::Error::other("the results writer stopped"))?;
         let mut groups: Vec<(usize, VarType, Vec<u32>, Vec<usize>)> = Vec::new();
         for (k, c) in columns.iter().enumerate() {
             match groups.iter_mut().find(|g| g.0 == c.slave && g.1 == c.ty) {
@@ -169,6 +176,7 @@ impl Recorder {
             buf_f: Vec::new(),
             buf_i: Vec::new(),
             buf_b: Vec::new(),
+            pending: Vec::with_capacity(BATCH),
         })
     }
 
@@ -227,15 +235,29 @@ impl Recorder {
         if self.iterations_column {
             row.push(Cell::I(info.iterations as i32));
         }
-        let tx = self.tx.as_ref().ok_or("the results file is already closed")?;
-        tx.send(Msg::Row(row)).map_err(|_| "the results writer stopped (disk full or file removed?)".to_string())?;
+        self.pending.push(row);
+        if self.pending.len() >= BATCH {
+            self.send_pending()?;
+        }
         self.rows += 1;
         self.last_written = Some(info.step_index);
         Ok(())
     }
 
+    fn send_pending(&mut self) -> Result<(), String> {
+        if self.pending.is_empty() {
+            return Ok(());
+        }
+        let tx = self.tx.as_ref().ok_or("the results file is already closed")?;
+        let rows = std::mem::replace(&mut self.pending, Vec::with_capacity(BATCH));
+        tx.send(Msg::Rows(rows)).map_err(|_| "the results writer stopped (disk full or file removed?)".to_string())
+    }
+
     /// Writes everything recorded so far to disk (waits for the writer thread).
     pub fn flush(&mut self) -> std::io::Result<()> {
+        if let Err(e) = self.send_pending() {
+            return Err(std::io::Error::other(e));
+        }
         let Some(tx) = &self.tx else { return Ok(()) };
         let (ack_tx, ack_rx) = std::sync::mpsc::sync_channel(1);
         if tx.send(Msg::Flush(ack_tx)).is_err() {
@@ -249,11 +271,13 @@ impl Recorder {
 
     /// Closes the file: waits for the writer thread and reports its first error.
     pub fn finish(&mut self) -> std::io::Result<()> {
+        let sent = self.send_pending();
         self.tx = None;
-        match self.writer.take() {
+        let joined = match self.writer.take() {
             Some(h) => h.join().unwrap_or_else(|_| Err(std::io::Error::other("the results writer panicked"))),
             None => Ok(()),
-        }
+        };
+        joined.and(sent.map_err(std::io::Error::other))
     }
 }
 
