@@ -290,15 +290,35 @@ pub struct StepInfo {
 }
 
 /// Timing wrapper around the slaves.
+/// Every FMU call goes through here for the per-instance statistics. Reading the clock costs about
+/// as much as a whole get/set call into our FMUs, so in the step loop the calls are timed on every
+/// `TIMING_SAMPLE`-th communication step only and weighted by it (a systematic sample of a
+/// periodic load; initialisation and the first steps are always timed).
 struct Timed<'s> {
     slaves: &'s mut [Box<dyn Slave>],
     stats: Vec<SlaveStats>,
+    /// Whether the current step is timed, and the weight of its timings.
+    timing: bool,
+    weight: f64,
 }
+
+const TIMING_SAMPLE: u64 = 8;
 
 impl<'s> Timed<'s> {
     fn new(slaves: &'s mut [Box<dyn Slave>]) -> Self {
         let stats = slaves.iter().map(|s| SlaveStats { name: s.name().to_string(), ..Default::default() }).collect();
-        Timed { slaves, stats }
+        Timed { slaves, stats, timing: true, weight: 1.0 }
+    }
+
+    /// Select whether step `n` of the loop is timed.
+    fn sample_step(&mut self, n: u64, n_steps: u64) {
+        if n_steps < 16 * TIMING_SAMPLE {
+            self.timing = true;
+            self.weight = 1.0;
+        } else {
+            self.timing = n % TIMING_SAMPLE == 0;
+            self.weight = TIMING_SAMPLE as f64;
+        }
     }
 
     fn call<T>(
@@ -306,17 +326,23 @@ impl<'s> Timed<'s> {
         i: usize,
         f: impl FnOnce(&mut dyn Slave) -> Result<T, SlaveError>,
     ) -> Result<T, SlaveError> {
+        if !self.timing {
+            return f(self.slaves[i].as_mut());
+        }
         let t0 = Instant::now();
         let r = f(self.slaves[i].as_mut());
-        self.stats[i].other_call_seconds += t0.elapsed().as_secs_f64();
+        self.stats[i].other_call_seconds += self.weight * t0.elapsed().as_secs_f64();
         r
     }
 
     fn do_step(&mut self, i: usize, t: f64, h: f64, no_rollback: bool) -> Result<(), SlaveError> {
+        self.stats[i].do_step_calls += 1;
+        if !self.timing {
+            return self.slaves[i].do_step(t, h, no_rollback);
+        }
         let t0 = Instant::now();
         let r = self.slaves[i].do_step(t, h, no_rollback);
-        self.stats[i].do_step_seconds += t0.elapsed().as_secs_f64();
-        self.stats[i].do_step_calls += 1;
+        self.stats[i].do_step_seconds += self.weight * t0.elapsed().as_secs_f64();
         r
     }
 
@@ -607,9 +633,12 @@ fn run_inner(
         hist[k].push(t0, *v);
     }
     let mut call_observer = |info: StepInfo, timed: &mut Timed<'_>, observer_time: &mut Duration| -> Result<(), RunError> {
+        if !timed.timing {
+            return observer(info, timed.slaves).map_err(|message| RunError::Observer { time: info.time, message });
+        }
         let o0 = Instant::now();
         let r = observer(info, timed.slaves).map_err(|message| RunError::Observer { time: info.time, message });
-        *observer_time += o0.elapsed();
+        *observer_time += o0.elapsed().mul_f64(timed.weight);
         r
     };
     call_observer(StepInfo { time: t0, step_index: 0, iterations: 0 }, timed, observer_time)?;
@@ -627,6 +656,7 @@ fn run_inner(
     };
 
     for n in 0..n_steps {
+        timed.sample_step(n, n_steps);
         let t_n = t0 + n as f64 * h;
         let t_next_regular = t0 + (n + 1) as f64 * h;
         // The step size passed is h itself (not a difference of rounded times), so every FMU
