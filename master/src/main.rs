@@ -53,12 +53,13 @@ struct RunArgs {
     /// Input extrapolation order 0, 1 or 2
     #[arg(long)]
     extrapolation: Option<u32>,
-    /// Iterated scheme: relative tolerance of the exchanged values
+    /// Iterated scheme: relative tolerance of the exchanged values (default 1e-6)
     #[arg(long)]
     tolerance: Option<f64>,
-    /// Iterated scheme: iteration limit per step
+    /// Iterated scheme: iteration limit per step (default 20)
     #[arg(long)]
     max_iterations: Option<u32>,
+    /// Iterated scheme: relaxation of the fixed-point iteration (default aitken)
     #[arg(long, value_enum)]
     acceleration: Option<AccelArg>,
     /// Override a value: instance.variable=value (repeatable)
@@ -231,8 +232,10 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     };
     let accel = match (a.acceleration, settings.acceleration.as_deref()) {
         (Some(AccelArg::None), _) | (None, Some("none")) => Acceleration::None,
-        (Some(AccelArg::Aitken), _) | (None, Some("aitken")) => Acceleration::Aitken,
-        (Some(AccelArg::IqnIls), _) | (None, Some("iqn-ils")) | (None, None) => Acceleration::IqnIls,
+        // Aitken by default: on the riser/tensioner system IQN-ILS diverges at the end-stop hits
+        // (docs/coupling-study.md), Aitken converges there.
+        (Some(AccelArg::Aitken), _) | (None, Some("aitken")) | (None, None) => Acceleration::Aitken,
+        (Some(AccelArg::IqnIls), _) | (None, Some("iqn-ils")) => Acceleration::IqnIls,
         (None, Some(o)) => bail!("{}: unknown acceleration '{o}' in the master annotation; use none, aitken or iqn-ils", a.system.display()),
     };
     let scheme = match scheme_name.as_str() {
@@ -242,7 +245,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             Scheme::GaussSeidel { order: order_names.iter().map(|n| index_of(n)).collect::<Result<_>>()? }
         }
         "iterated" => Scheme::Iterated {
-            rel_tol: a.tolerance.or(settings.tolerance).unwrap_or(1e-8),
+            rel_tol: a.tolerance.or(settings.tolerance).unwrap_or(1e-6),
             max_iter: a.max_iterations.or(settings.max_iterations).unwrap_or(20),
             acceleration: accel,
         },
