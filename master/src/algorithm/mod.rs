@@ -380,20 +380,25 @@ pub fn fit_polynomial(points: &[(f64, f64)], t_n: f64) -> [f64; 3] {
     }
 }
 
-/// History of one exchanged real output at the last three communication points.
-#[derive(Clone, Debug, Default)]
+/// History of one exchanged real output at the last three communication points (a fixed
+/// array: nothing is allocated in the step loop).
+#[derive(Clone, Copy, Debug, Default)]
 struct History {
-    points: Vec<(f64, f64)>,
+    points: [(f64, f64); 3],
+    len: usize,
     /// Largest magnitude seen: the scale for relative convergence tests.
     nominal: f64,
 }
 
 impl History {
     fn push(&mut self, t: f64, y: f64) {
-        if self.points.len() == 3 {
-            self.points.remove(0);
+        if self.len == 3 {
+            self.points.copy_within(1.., 0);
+            self.points[2] = (t, y);
+        } else {
+            self.points[self.len] = (t, y);
+            self.len += 1;
         }
-        self.points.push((t, y));
         if y.is_finite() {
             self.nominal = self.nominal.max(y.abs());
         }
@@ -402,12 +407,15 @@ impl History {
     /// Polynomial of degree ≤ `order` through the newest known points, optionally with an extra
     /// newest point (t_n+1 value known or guessed).
     fn polynomial(&self, order: u32, t_n: f64, extra: Option<(f64, f64)>) -> [f64; 3] {
-        let mut pts: Vec<(f64, f64)> = self.points.clone();
+        let mut pts = [(0.0, 0.0); 4];
+        pts[..self.len].copy_from_slice(&self.points[..self.len]);
+        let mut n = self.len;
         if let Some(e) = extra {
-            pts.push(e);
+            pts[n] = e;
+            n += 1;
         }
-        let k = (order as usize + 1).min(pts.len());
-        fit_polynomial(&pts[pts.len() - k..], t_n)
+        let k = (order as usize + 1).min(n);
+        fit_polynomial(&pts[n - k..n], t_n)
     }
 }
 
@@ -529,35 +537,197 @@ impl Coupling {
     }
 }
 
-/// Sets the input of link `l` from its source polynomial `c` over a step of length h.
-fn apply_real_input(
-    timed: &mut Timed<'_>,
+/// One entry of an [`InputGroup`]: the source whose polynomial feeds the input, and whether
+/// the point at t_n+1 is known (Gauss–Seidel: the source has already stepped; iterated: the
+/// current guess).
+#[derive(Clone, Copy, Debug)]
+struct GroupEntry {
+    source: usize,
+    newest: bool,
+}
+
+/// Real inputs of one target slave set together: one fmi2SetReal call and, when the target
+/// takes input derivatives, one fmi2SetRealInputDerivatives call. The buffers are allocated
+/// once, before the loop.
+#[derive(Clone, Debug)]
+struct InputGroup {
+    target: usize,
+    entries: Vec<GroupEntry>,
+    vrs: Vec<u32>,
+    values: Vec<f64>,
+    /// Highest derivative set (0: zero-order hold of the polynomial's mean); the derivative
+    /// arrays hold `deriv_order` entries per input: orders 1 (and 2).
+    deriv_order: usize,
+    der_vrs: Vec<u32>,
+    der_orders: Vec<i32>,
+    der_values: Vec<f64>,
+}
+
+/// One operation of the input phase of a step.
+#[derive(Clone, Debug)]
+enum InputOp {
+    Real(InputGroup),
+    /// A non-real link (index into the links): zero-order hold of the newest source value.
+    Discrete(usize),
+}
+
+/// The input phase for the links `which` (in that order), built once before the loop.
+///
+/// The real inputs of one target are merged into one group. A discrete link reads an output
+/// of its source slave, which may depend on that slave's inputs (direct feedthrough), so the
+/// pending group of that slave is emitted before the read: every read sees exactly the inputs
+/// that precede it in link order, as when each link is set with its own call. The other groups
+/// follow at the end, in order of first appearance. Only the order in which *distinct* inputs
+/// of one FMU are set changes, which has no effect on an FMI 2.0 slave (a set only stores the
+/// value until the next doStep or get); the values are computed by the same expressions, so
+/// the results are bit-identical to setting link by link.
+fn input_plan(
+    links: &[Link],
+    which: impl Iterator<Item = usize>,
+    src_of_link: &[Option<usize>],
     caps: &[Capabilities],
-    l: &Link,
-    c: [f64; 3],
     order: u32,
-    h: f64,
-) -> Result<(), SlaveError> {
-    let target = l.to.slave;
-    let cap = caps[target];
-    // FMI 2.0 §4.2.1: canInterpolateInputs alone says that fmi2SetRealInputDerivatives has an effect
-    // (maxOutputDerivativeOrder is about fmi2GetRealOutputDerivatives and does not limit inputs).
-    let deriv_order = if cap.can_interpolate_inputs { order.min(2) } else { 0 };
-    if order == 0 || deriv_order == 0 {
-        // zero-order hold: the polynomial's mean over [t_n, t_n + h]
-        let mean = c[0] + c[1] * h / 2.0 + c[2] * h * h / 3.0;
-        timed.call(target, |s| s.set_real(&[l.to.vr], &[mean]))
-    } else {
-        timed.call(target, |s| s.set_real(&[l.to.vr], &[c[0]]))?;
-        let mut ord = vec![1];
-        let mut val = vec![c[1]];
-        if deriv_order >= 2 {
-            ord.push(2);
-            val.push(2.0 * c[2]);
+    newest: impl Fn(&Link) -> bool,
+) -> Vec<InputOp> {
+    let mut ops = Vec::new();
+    let mut pending: Vec<InputGroup> = Vec::new();
+    for li in which {
+        let l = &links[li];
+        match src_of_link[li] {
+            Some(k) => {
+                let gi = match pending.iter().position(|g| g.target == l.to.slave) {
+                    Some(gi) => gi,
+                    None => {
+                        // FMI 2.0 §4.2.1: canInterpolateInputs alone says that
+                        // fmi2SetRealInputDerivatives has an effect (maxOutputDerivativeOrder is
+                        // about fmi2GetRealOutputDerivatives and does not limit inputs).
+                        let cap = caps[l.to.slave];
+                        let deriv_order = if order == 0 || !cap.can_interpolate_inputs { 0 } else { order.min(2) as usize };
+                        pending.push(InputGroup {
+                            target: l.to.slave,
+                            entries: Vec::new(),
+                            vrs: Vec::new(),
+                            values: Vec::new(),
+                            deriv_order,
+                            der_vrs: Vec::new(),
+                            der_orders: Vec::new(),
+                            der_values: Vec::new(),
+                        });
+                        pending.len() - 1
+                    }
+                };
+                let g = &mut pending[gi];
+                g.entries.push(GroupEntry { source: k, newest: newest(l) });
+                g.vrs.push(l.to.vr);
+                g.values.push(0.0);
+                for d in 1..=g.deriv_order {
+                    g.der_vrs.push(l.to.vr);
+                    g.der_orders.push(d as i32);
+                    g.der_values.push(0.0);
+                }
+            }
+            None => {
+                if let Some(gi) = pending.iter().position(|g| g.target == l.from.slave) {
+                    ops.push(InputOp::Real(pending.remove(gi)));
+                }
+                ops.push(InputOp::Discrete(li));
+            }
         }
-        let vrs = vec![l.to.vr; ord.len()];
-        timed.call(target, |s| s.set_real_input_derivatives(&vrs, &ord, &val))
     }
+    ops.extend(pending.into_iter().map(InputOp::Real));
+    ops
+}
+
+/// Runs an input phase: each real input from its source polynomial of degree ≤ `order` over a
+/// step [t_n, t_n + h] (with the point at t_n+1 from `newest` for the entries that have one),
+/// each discrete input from its source's current value.
+#[allow(clippy::too_many_arguments)]
+fn apply_inputs(
+    timed: &mut Timed<'_>,
+    ops: &mut [InputOp],
+    links: &[Link],
+    hist: &[History],
+    order: u32,
+    t_n: f64,
+    h: f64,
+    newest: Option<(f64, &[f64])>,
+) -> Result<(), SlaveError> {
+    for op in ops.iter_mut() {
+        match op {
+            InputOp::Real(g) => {
+                let d = g.deriv_order;
+                for (j, e) in g.entries.iter().enumerate() {
+                    let extra = match newest {
+                        Some((t, v)) if e.newest => Some((t, v[e.source])),
+                        _ => None,
+                    };
+                    let c = hist[e.source].polynomial(order, t_n, extra);
+                    if d == 0 {
+                        // zero-order hold: the polynomial's mean over [t_n, t_n + h]
+                        g.values[j] = c[0] + c[1] * h / 2.0 + c[2] * h * h / 3.0;
+                    } else {
+                        g.values[j] = c[0];
+                        g.der_values[j * d] = c[1];
+                        if d >= 2 {
+                            g.der_values[j * d + 1] = 2.0 * c[2];
+                        }
+                    }
+                }
+                let g = &*g;
+                timed.call(g.target, |s| s.set_real(&g.vrs, &g.values))?;
+                if d > 0 {
+                    timed.call(g.target, |s| s.set_real_input_derivatives(&g.der_vrs, &g.der_orders, &g.der_values))?;
+                }
+            }
+            InputOp::Discrete(li) => {
+                let l = &links[*li];
+                let v = timed.call(l.from.slave, |s| s.get_value(l.from.vr, l.ty))?;
+                timed.call(l.to.slave, |s| s.set_value(l.to.vr, &v))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The real sources of one slave, read with one fmi2GetReal call into `buf` and scattered to
+/// their indices in the exchange vector.
+#[derive(Clone, Debug)]
+struct SourceGroup {
+    slave: usize,
+    vrs: Vec<u32>,
+    idx: Vec<usize>,
+    buf: Vec<f64>,
+}
+
+fn source_groups(sources: &[VarRef]) -> Vec<SourceGroup> {
+    let mut groups: Vec<SourceGroup> = Vec::new();
+    for (k, s) in sources.iter().enumerate() {
+        let gi = match groups.iter().position(|g| g.slave == s.slave) {
+            Some(gi) => gi,
+            None => {
+                groups.push(SourceGroup { slave: s.slave, vrs: Vec::new(), idx: Vec::new(), buf: Vec::new() });
+                groups.len() - 1
+            }
+        };
+        groups[gi].vrs.push(s.vr);
+        groups[gi].idx.push(k);
+        groups[gi].buf.push(0.0);
+    }
+    groups
+}
+
+/// Reads the sources of every slave (or of `only_slave`) into `y`.
+fn read_sources(timed: &mut Timed<'_>, groups: &mut [SourceGroup], y: &mut [f64], only_slave: Option<usize>) -> Result<(), SlaveError> {
+    for g in groups.iter_mut() {
+        if only_slave.is_none_or(|s| s == g.slave) {
+            let (vrs, buf) = (&g.vrs, &mut g.buf);
+            timed.call(g.slave, |s| s.get_real(vrs, buf))?;
+            for (&k, &v) in g.idx.iter().zip(&g.buf) {
+                y[k] = v;
+            }
+        }
+    }
+    Ok(())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -614,21 +784,34 @@ fn run_inner(
         _ => dependency_order(n_slaves, links),
     };
 
+    let p = cfg.extrapolation;
     let (sources, src_of_link) = real_sources(links);
-    let t0 = cfg.start;
-    let mut hist: Vec<History> = vec![History::default(); sources.len()];
-    let read_sources = |timed: &mut Timed<'_>, out: &mut [f64], only_slave: Option<usize>| -> Result<(), SlaveError> {
-        for (k, src) in sources.iter().enumerate() {
-            if only_slave.is_none_or(|s| s == src.slave) {
-                let mut v = [0.0];
-                timed.call(src.slave, |s| s.get_real(&[src.vr], &mut v))?;
-                out[k] = v[0];
+    let mut groups = source_groups(&sources);
+    // The input phases, built once: Jacobi sets every link from the values at t_n; Gauss–Seidel
+    // sets the links into each slave before it steps (a source that stepped earlier in `order`
+    // has its value at t_n+1); the iterated scheme sets every link with the guess at t_n+1.
+    let mut plan_all: Vec<InputOp> = Vec::new();
+    let mut plan_gs: Vec<(usize, Vec<InputOp>)> = Vec::new();
+    match &cfg.scheme {
+        Scheme::Jacobi => plan_all = input_plan(links, 0..links.len(), &src_of_link, &caps, p, |_| false),
+        Scheme::GaussSeidel { .. } => {
+            let mut pos = vec![0usize; n_slaves];
+            for (k, &i) in order.iter().enumerate() {
+                pos[i] = k;
+            }
+            for &i in &order {
+                let which = (0..links.len()).filter(|&li| links[li].to.slave == i);
+                let plan = input_plan(links, which, &src_of_link, &caps, p, |l| pos[l.from.slave] < pos[i]);
+                plan_gs.push((i, plan));
             }
         }
-        Ok(())
-    };
+        Scheme::Iterated { .. } => plan_all = input_plan(links, 0..links.len(), &src_of_link, &caps, p.max(1), |_| true),
+    }
+
+    let t0 = cfg.start;
+    let mut hist: Vec<History> = vec![History::default(); sources.len()];
     let mut y = vec![0.0; sources.len()];
-    read_sources(timed, &mut y, None).map_err(|source| RunError::Slave { time: t0, source })?;
+    read_sources(timed, &mut groups, &mut y, None).map_err(|source| RunError::Slave { time: t0, source })?;
     for (k, v) in y.iter().enumerate() {
         hist[k].push(t0, *v);
     }
@@ -648,12 +831,12 @@ fn run_inner(
         let n = (span / h).round();
         if (n * h - span).abs() <= 1e-9 * span.abs().max(h) { n as u64 } else { (span / h).ceil() as u64 }
     };
-    let p = cfg.extrapolation;
-    // non-real links: zero-order hold of the newest known source value
-    let set_discrete = |timed: &mut Timed<'_>, l: &Link| -> Result<(), SlaveError> {
-        let v = timed.call(l.from.slave, |s| s.get_value(l.from.vr, l.ty))?;
-        timed.call(l.to.slave, |s| s.set_value(l.to.vr, &v))
-    };
+    // buffers of the iterated scheme
+    let ns = sources.len();
+    let (mut nominal, mut guess, mut xs, mut hs) = (vec![0.0; ns], vec![0.0; ns], vec![0.0; ns], vec![0.0; ns]);
+    if let Scheme::Iterated { .. } = cfg.scheme {
+        iterations.reserve(n_steps as usize);
+    }
 
     for n in 0..n_steps {
         timed.sample_step(n, n_steps);
@@ -670,39 +853,18 @@ fn run_inner(
         let mut iters = 1u32;
         match &cfg.scheme {
             Scheme::Jacobi => {
-                for (li, l) in links.iter().enumerate() {
-                    match src_of_link[li] {
-                        Some(k) => {
-                            let c = hist[k].polynomial(p, t_n, None);
-                            apply_real_input(timed, &caps, l, c, p, hn).map_err(fail)?;
-                        }
-                        None => set_discrete(timed, l).map_err(fail)?,
-                    }
-                }
+                apply_inputs(timed, &mut plan_all, links, &hist, p, t_n, hn, None).map_err(fail)?;
                 for i in 0..n_slaves {
                     timed.do_step(i, t_n, hn, true).map_err(fail)?;
                 }
-                read_sources(timed, &mut y, None).map_err(fail)?;
+                read_sources(timed, &mut groups, &mut y, None).map_err(fail)?;
             }
             Scheme::GaussSeidel { .. } => {
-                let mut done = vec![false; n_slaves];
-                for &i in &order {
-                    for (li, l) in links.iter().enumerate() {
-                        if l.to.slave != i {
-                            continue;
-                        }
-                        match src_of_link[li] {
-                            Some(k) => {
-                                let extra = if done[l.from.slave] { Some((t_next, y[k])) } else { None };
-                                let c = hist[k].polynomial(p, t_n, extra);
-                                apply_real_input(timed, &caps, l, c, p, hn).map_err(fail)?;
-                            }
-                            None => set_discrete(timed, l).map_err(fail)?,
-                        }
-                    }
+                for (i, plan) in plan_gs.iter_mut() {
+                    let i = *i;
+                    apply_inputs(timed, plan, links, &hist, p, t_n, hn, Some((t_next, &y))).map_err(fail)?;
                     timed.do_step(i, t_n, hn, true).map_err(fail)?;
-                    done[i] = true;
-                    read_sources(timed, &mut y, Some(i)).map_err(fail)?;
+                    read_sources(timed, &mut groups, &mut y, Some(i)).map_err(fail)?;
                 }
             }
             Scheme::Iterated { rel_tol, max_iter, acceleration } => {
@@ -710,34 +872,23 @@ fn run_inner(
                     timed.call(i, |s| s.save_state()).map_err(fail)?;
                 }
                 let q = p.max(1);
-                let nominal: Vec<f64> = hist.iter().map(|hh| hh.nominal.max(1e-300)).collect();
                 // guess: extrapolation to t_n+1 (scaled by the nominal values)
-                let mut guess: Vec<f64> = hist
-                    .iter()
-                    .map(|hh| {
-                        let c = hh.polynomial(p, t_n, None);
-                        c[0] + c[1] * hn + c[2] * hn * hn
-                    })
-                    .collect();
+                for (k, hh) in hist.iter().enumerate() {
+                    nominal[k] = hh.nominal.max(1e-300);
+                    let c = hh.polynomial(p, t_n, None);
+                    guess[k] = c[0] + c[1] * hn + c[2] * hn * hn;
+                }
                 let mut aitken = Aitken::new(1.0);
                 let mut iqn = IqnIls::new();
                 let mut converged = false;
                 let mut k = 0u32;
                 loop {
                     k += 1;
-                    for (li, l) in links.iter().enumerate() {
-                        match src_of_link[li] {
-                            Some(s) => {
-                                let c = hist[s].polynomial(q, t_n, Some((t_next, guess[s])));
-                                apply_real_input(timed, &caps, l, c, q, hn).map_err(fail)?;
-                            }
-                            None => set_discrete(timed, l).map_err(fail)?,
-                        }
-                    }
+                    apply_inputs(timed, &mut plan_all, links, &hist, q, t_n, hn, Some((t_next, &guess))).map_err(fail)?;
                     for i in 0..n_slaves {
                         timed.do_step(i, t_n, hn, false).map_err(fail)?;
                     }
-                    read_sources(timed, &mut y, None).map_err(fail)?;
+                    read_sources(timed, &mut groups, &mut y, None).map_err(fail)?;
                     let ok = y.iter().zip(&guess).zip(&nominal).all(|((a, g), nom)| (a - g).abs() <= rel_tol * nom);
                     if ok || sources.is_empty() {
                         converged = true;
@@ -747,14 +898,23 @@ fn run_inner(
                         break;
                     }
                     // next guess in scaled variables
-                    let xs: Vec<f64> = guess.iter().zip(&nominal).map(|(g, s)| g / s).collect();
-                    let hs: Vec<f64> = y.iter().zip(&nominal).map(|(g, s)| g / s).collect();
-                    let next = match acceleration {
-                        Acceleration::None => hs.clone(),
-                        Acceleration::Aitken => aitken.next(&xs, &hs),
-                        Acceleration::IqnIls => iqn.next(&xs, &hs),
-                    };
-                    guess = next.iter().zip(&nominal).map(|(g, s)| g * s).collect();
+                    for j in 0..ns {
+                        xs[j] = guess[j] / nominal[j];
+                        hs[j] = y[j] / nominal[j];
+                    }
+                    match acceleration {
+                        Acceleration::None => {
+                            for j in 0..ns {
+                                guess[j] = hs[j] * nominal[j];
+                            }
+                        }
+                        Acceleration::Aitken | Acceleration::IqnIls => {
+                            let next = if *acceleration == Acceleration::Aitken { aitken.next(&xs, &hs) } else { iqn.next(&xs, &hs) };
+                            for j in 0..ns {
+                                guess[j] = next[j] * nominal[j];
+                            }
+                        }
+                    }
                     for i in 0..n_slaves {
                         timed.call(i, |s| s.restore_state()).map_err(fail)?;
                         timed.stats[i].rollbacks += 1;

@@ -577,20 +577,39 @@ impl Slave for Instance {
 
     fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> Result<(), SlaveError> {
         assert_eq!(vr.len(), values.len());
-        let mut raw = vec![0 as fmi2Boolean; vr.len()];
+        // fmi2Boolean is an int: convert through a buffer, on the stack for the usual few values
+        // (the exchange loop reads one Boolean per step and link; no allocation there).
+        let mut small = [0 as fmi2Boolean; 16];
+        let mut large = Vec::new();
+        let raw: &mut [fmi2Boolean] = if vr.len() <= small.len() {
+            &mut small[..vr.len()]
+        } else {
+            large.resize(vr.len(), 0 as fmi2Boolean);
+            &mut large
+        };
         self.clear_last();
         // SAFETY: both arrays have vr.len() elements.
         let s = unsafe { (self.api.get_boolean)(self.comp, vr.as_ptr(), vr.len(), raw.as_mut_ptr()) };
         self.check("fmi2GetBoolean", s)?;
-        for (v, r) in values.iter_mut().zip(raw) {
-            *v = r != fmi2False;
+        for (v, r) in values.iter_mut().zip(raw.iter()) {
+            *v = *r != fmi2False;
         }
         Ok(())
     }
 
     fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<(), SlaveError> {
         assert_eq!(vr.len(), values.len());
-        let raw: Vec<fmi2Boolean> = values.iter().map(|&b| if b { fmi2True } else { fmi2False }).collect();
+        let mut small = [0 as fmi2Boolean; 16];
+        let mut large = Vec::new();
+        let raw: &mut [fmi2Boolean] = if vr.len() <= small.len() {
+            &mut small[..vr.len()]
+        } else {
+            large.resize(vr.len(), 0 as fmi2Boolean);
+            &mut large
+        };
+        for (r, &b) in raw.iter_mut().zip(values) {
+            *r = if b { fmi2True } else { fmi2False };
+        }
         self.clear_last();
         // SAFETY: both arrays have vr.len() elements.
         let s = unsafe { (self.api.set_boolean)(self.comp, vr.as_ptr(), vr.len(), raw.as_ptr()) };
