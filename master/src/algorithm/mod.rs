@@ -293,7 +293,11 @@ pub struct StepInfo {
 /// Every FMU call goes through here for the per-instance statistics. Reading the clock costs about
 /// as much as a whole get/set call into our FMUs, so in the step loop the calls are timed on every
 /// `TIMING_SAMPLE`-th communication step only and weighted by it (a systematic sample of a
-/// periodic load; initialisation and the first steps are always timed).
+/// periodic load; initialisation and the first steps are always timed). With 64 the timers cost
+/// ≈ 0.04 µs per step less than with 8 (two coupled oscillator FMUs, docs/benchmarks.md), and an
+/// 88 000-step run still times 1375 steps. On a timed step the clock reads partly fall inside
+/// the timed intervals, so for very short calls the call times are slightly overestimated and the
+/// overhead (a difference) underestimated: the oscillator benchmark measures it without timers.
 struct Timed<'s> {
     slaves: &'s mut [Box<dyn Slave>],
     stats: Vec<SlaveStats>,
@@ -302,7 +306,7 @@ struct Timed<'s> {
     weight: f64,
 }
 
-const TIMING_SAMPLE: u64 = 8;
+const TIMING_SAMPLE: u64 = 64;
 
 impl<'s> Timed<'s> {
     fn new(slaves: &'s mut [Box<dyn Slave>]) -> Self {

@@ -458,7 +458,12 @@ impl Instance {
     }
 
     fn clear_last(&self) {
-        if self.ctx.has_last.swap(false, std::sync::atomic::Ordering::AcqRel) {
+        // A plain load first: the flag is almost always clear, and a locked swap on every call
+        // costs more than the load (the swap then decides, so a message logged meanwhile is kept
+        // or cleared consistently with `last`).
+        if self.ctx.has_last.load(std::sync::atomic::Ordering::Acquire)
+            && self.ctx.has_last.swap(false, std::sync::atomic::Ordering::AcqRel)
+        {
             if let Ok(mut l) = self.ctx.last.lock() {
                 *l = None;
             }
