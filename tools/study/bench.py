@@ -6,7 +6,10 @@ Run it through `cargo xtask bench` (builds the FMUs and the master, provides the
 
 Wall time and peak memory come from os.wait4 on the child (getrusage of that process alone); the per-FMU call
 times and the master's own overhead come from the run.json statistics of `cosim` (overhead = wall time minus
-the time inside FMU calls and minus the result recording).
+the time inside FMU calls and minus the result recording). The master's overhead is also measured without any
+timer: two coupled oscillator test FMUs at 10 us for 10^6 steps (examples/study/bench-oscillators.ssd) against the
+same FMUs stepped by a hand-written loop making only the necessary calls (master/examples/oscillator_bench.rs,
+`direct`). Each physics FMU alone (examples/study/bench-*-alone.ssd) gives its cost per simulated second.
 """
 import argparse
 import json
@@ -62,6 +65,73 @@ def machine():
     return info
 
 
+def last_line(path):
+    """Last line of a file without reading all of it (a large read would grow this process, and the peak RSS that
+    os.wait4 reports for later children starts from the size of the forking parent)."""
+    with open(path, "rb") as f:
+        f.seek(0, os.SEEK_END)
+        f.seek(max(0, f.tell() - 4096))
+        return f.read().decode(errors="replace").strip().splitlines()[-1]
+
+
+def best_cosim_run(a, out, system, extra):
+    """Best (smallest process wall) of a.repeat runs of `cosim run`; None if a run fails."""
+    best = None
+    for _ in range(a.repeat):
+        cmd = [a.cosim, "run", str(system), "--output", str(out), "--quiet"] + extra
+        rc, wall, rss, err, cpu = timed_rusage(cmd, ROOT)
+        if rc != 0:
+            print(f"bench: {system.name} {' '.join(extra)} failed: {err[-400:]}", file=sys.stderr)
+            return None
+        meta = json.loads((out / "run.json").read_text())
+        if best is None or wall < best["wall"]:
+            best = {"wall": wall, "rss": rss, "meta": meta, "cpu": cpu, "last": last_line(out / "results.csv")}
+    return best
+
+
+def oscillators(a, work):
+    """Master overhead without timers: cosim on two oscillator FMUs vs the direct loop (same FMUs, same wrapper)."""
+    if not Path(a.oscillator_fmu).is_file() or not Path(a.oscillator_bench).is_file():
+        print("bench: oscillator FMU or oscillator_bench example missing (run through `cargo xtask bench`)", file=sys.stderr)
+        return None
+    system = ROOT / "examples" / "study" / "bench-oscillators.ssd"
+    c = best_cosim_run(a, work / "oscillators", system, ["--vars", "osc1.x,osc2.x", "--every", "1000"])
+    if c is None:
+        return None
+    steps = c["meta"]["statistics"]["steps"]
+    h = c["meta"]["step"]
+    direct = None
+    for _ in range(a.repeat):
+        r = subprocess.run([a.oscillator_bench, "direct", a.oscillator_fmu, str(steps), repr(h)], capture_output=True, text=True, cwd=ROOT)
+        if r.returncode != 0:
+            print(f"bench: oscillator_bench direct failed: {r.stderr[-400:]}", file=sys.stderr)
+            return None
+        d = json.loads(r.stdout.strip().splitlines()[-1])
+        if direct is None or d["wall_seconds"] < direct["wall_seconds"]:
+            direct = d
+    last = c["last"].split(",")
+    same = [float(last[1]), float(last[2])] == [direct["osc1.x"], direct["osc2.x"]]
+    print(f"bench: oscillators: cosim {c['meta']['statistics']['wall_seconds'] / steps * 1e6:.3f} us/step, "
+          f"direct {direct['wall_seconds'] / steps * 1e6:.3f} us/step, same result: {same}", file=sys.stderr)
+    return {"cosim": c, "direct": direct, "steps": steps, "h": h, "same": same}
+
+
+ALONE = [("riser", "riser_platform", "bench-riser-alone", [], "30 (reference)"),
+         ("riser", "riser_platform", "bench-riser-alone", ["--set", "riser.riser.n_segments=60"], "60"),
+         ("tensioner", "dat_tensioner", "bench-tensioner-alone", [], "-")]
+
+
+def fmus_alone(a, work):
+    rows = []
+    for inst, fmu, sysname, extra, seg in ALONE:
+        tag = sysname + ("-60" if extra else "")
+        b = best_cosim_run(a, work / tag, ROOT / "examples" / "study" / f"{sysname}.ssd", extra)
+        if b:
+            rows.append((inst, fmu, seg, b))
+            print(f"bench: {tag}: {b['wall']:.2f} s", file=sys.stderr)
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cosim", default=str(ROOT / "target" / "release" / "cosim"))
@@ -69,6 +139,8 @@ def main():
     ap.add_argument("--doc", default=str(ROOT / "docs" / "benchmarks.md"))
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--no-python", action="store_true", help="skip the FMPy master")
+    ap.add_argument("--oscillator-bench", default=str(ROOT / "target" / "release" / "examples" / "oscillator_bench"))
+    ap.add_argument("--oscillator-fmu", default=str(ROOT / "target" / "bench" / "oscillator.fmu"))
     a = ap.parse_args()
     work = Path(a.work)
     rows = []
@@ -88,6 +160,8 @@ def main():
             if best:
                 rows.append((sc, variant, best))
                 print(f"bench: {sc} ({variant}): {best['wall']:.2f} s, {best['rss']:.1f} MiB", file=sys.stderr)
+    osc = oscillators(a, work)
+    alone = fmus_alone(a, work)
     py = None
     if not a.no_python:
         cmd = [sys.executable, str(ROOT / "tests" / "python" / "pymaster.py"), "--bench", "--fmu-dir", str(ROOT / "target" / "fmu"),
@@ -99,10 +173,10 @@ def main():
             print(f"bench: pymaster waves-2m: {py['inner']:.1f} s", file=sys.stderr)
         else:
             print(f"bench: pymaster failed: {out[-400:]}", file=sys.stderr)
-    write(a, rows, py, machine())
+    write(a, rows, py, machine(), osc, alone)
 
 
-def write(a, rows, py, mach):
+def write(a, rows, py, mach, osc=None, alone=()):
     L = []
     w = L.append
     w("# Benchmarks\n")
@@ -141,10 +215,66 @@ def write(a, rows, py, mach):
         sl = {s["name"]: s for s in st["slaves"]}
         w(f"| {sc} | {sl['riser']['do_step_seconds'] / sl['riser']['do_step_calls'] * 1e6:.2f} | "
           f"{sl['tensioner']['do_step_seconds'] / sl['tensioner']['do_step_calls'] * 1e6:.2f} |")
-    w("\nMaster overhead is measured as the run loop's wall time minus the time inside FMU calls (doStep, get/set, "
-      "state save/restore, as timed by `cosim` around each call) and minus the observers (CSV recording, power-bond "
-      "sums), both from run.json; it is not measured with the trivial oscillator FMU. The timers themselves "
-      "(two `Instant::now()` per call) are part of it.\n")
+    w("\nMaster overhead in this table is the run loop's wall time minus the time inside FMU calls (doStep, get/set, "
+      "state save/restore) and minus the observers (CSV recording, power-bond sums), both from run.json. `cosim` "
+      "times the calls on every 64th communication step only and weights them by 64 (the clock costs about as much "
+      "as a get/set call); the figure is a small difference of large sampled numbers and it absorbs the time the "
+      "process is descheduled on this shared machine, so it is noisy. The measurement without any timer follows.\n")
+    wave = [b for sc, v, b in rows if sc == "waves-2m" and v == "full output"]
+    if osc:
+        c, d, n = osc["cosim"], osc["direct"], osc["steps"]
+        st = c["meta"]["statistics"]
+        calls = sum(x["do_step_seconds"] + x["other_call_seconds"] for x in st["slaves"])
+        raw = st["wall_seconds"] - calls - st["observer_seconds"]
+        per_c = st["wall_seconds"] / n * 1e6
+        per_d = d["wall_seconds"] / n * 1e6
+        ovh = per_c - per_d
+        w("## Master overhead with two oscillator FMUs\n")
+        w(f"examples/study/bench-oscillators.ssd: two coupled oscillator test FMUs (tests/fmu-oscillator; kinetic–kinematic "
+          f"exchange, one real link each way), Gauss–Seidel, h = {osc['h'] * 1e6:g} µs, {n} communication steps, 2 of 2000 "
+          f"rows recorded (`--vars osc1.x,osc2.x --every 1000`). The reference is master/examples/oscillator_bench.rs "
+          f"`direct`: the same FMU loaded and called through the same wrapper (`cosim::import::Instance`, status checks "
+          f"included) by a hand-written loop making only the six calls a step needs (set, doStep, get per FMU), no "
+          f"timers, no observer. Its end state equals `cosim`'s last row bit for bit: **{'yes' if osc['same'] else 'NO'}**.\n")
+        w("| measure | per communication step [µs] |")
+        w("|---|---|")
+        w(f"| `cosim` run loop (wall / steps) | {per_c:.3f} |")
+        w(f"| direct loop: two doSteps + four get/set, no master (wall / steps) | {per_d:.3f} |")
+        w(f"| **master overhead = difference** | **{ovh:.3f}** |")
+        w(f"| of which observer call (recording, sampled), from run.json | {st['observer_seconds'] / n * 1e6:.3f} |")
+        w(f"| run.json: FMU calls (sampled timers) | {calls / n * 1e6:.3f} |")
+        w(f"| run.json: wall − calls − observer (unclamped) | {raw / n * 1e6:.3f} |")
+        w("")
+        w("The doStep of this test FMU is not free (it computes a small matrix exponential, with heap allocations, about "
+          "1 µs), which is why the direct loop is near 2 µs. The run.json figure is biased low for such short calls: on "
+          "a timed step the clock reads fall partly inside the timed intervals and are multiplied by the sampling weight, "
+          "so the difference measurement above is the one to use.")
+        if wave:
+            ws = wave[0]["meta"]["statistics"]
+            share = 100 * ovh * ws["steps"] * 1e-6 / ws["wall_seconds"]
+            w(f"\nApplied to waves-2m ({ws['steps']} steps, run loop {ws['wall_seconds']:.3f} s, full output): "
+              f"{ovh:.3f} µs × {ws['steps']} = {ovh * ws['steps'] * 1e-6:.4f} s, **{share:.2f} % of the run loop**. The "
+              "waves-2m exchange has five real links and one Boolean (grouped into one get and one set per FMU and type, "
+              "plus the Boolean's own get and set), so its per-step overhead may be somewhat larger than with one link "
+              "each way; the run.json column of the scenario table is the other, timer-based estimate.\n")
+    if alone:
+        w("## Each physics FMU alone\n")
+        w("examples/study/bench-riser-alone.ssd and bench-tensioner-alone.ssd: one component, no connections, the "
+          "waves-2m parameters, span and step (88 s at 1 ms, Gauss–Seidel with a single slave); the inputs keep their "
+          "start values: for the riser zero payout (fixed winch), for the tensioner the static holding rod force and no "
+          "platform motion (the piston at rest, so its doStep is cheaper than in the coupled runs above, where the "
+          "piston moves). 60 segments: `--set riser.riser.n_segments=60`. Full output recorded.\n")
+        w("| FMU | segments | process wall [s] | run loop [s] | wall / simulated s [ms] | loop / simulated s [ms] | doStep [s] | doStep / call [µs] | recording [s] |")
+        w("|---|---|---|---|---|---|---|---|---|")
+        for inst, fmu, seg, b in alone:
+            m = b["meta"]
+            st = m["statistics"]
+            span = m["stop"] - m["start"]
+            sl = {x["name"]: x for x in st["slaves"]}[inst]
+            w(f"| {fmu} | {seg} | {b['wall']:.3f} | {st['wall_seconds']:.3f} | {b['wall'] / span * 1e3:.2f} | "
+              f"{st['wall_seconds'] / span * 1e3:.2f} | {sl['do_step_seconds']:.3f} | "
+              f"{sl['do_step_seconds'] / sl['do_step_calls'] * 1e6:.2f} | {st['observer_seconds']:.3f} |")
+        w("")
     wv = [b for sc, v, b in rows if sc == "waves-2m" and v == "full output"]
     wv4 = [b for sc, v, b in rows if sc == "waves-2m" and v == "4 columns"]
     w("## Headline: waves-2m, Rust master vs the FMPy master\n")
@@ -160,9 +290,15 @@ def write(a, rows, py, mach):
         w(f"- Ratio (FMPy loop / cosim loop): **{py['inner'] / st['wall_seconds']:.1f}×**; the paper needed about "
           f"25 min for 80 s, {1500 / (b['wall'] * 80 / 88):.0f}× our process wall time.")
         goal_wall = b["wall"] < 1.0
+        osc_share = None
+        if osc:
+            ovh_us = (osc["cosim"]["meta"]["statistics"]["wall_seconds"] - osc["direct"]["wall_seconds"]) / osc["steps"] * 1e6
+            osc_share = 100 * ovh_us * st["steps"] * 1e-6 / st["wall_seconds"]
         goal_ovh = st["master_overhead_seconds"] / st["wall_seconds"] < 0.02
         w(f"- Goals: waves-2m under 1 s wall: **{'met' if goal_wall else 'missed'}** ({b['wall']:.3f} s); master "
-          f"overhead < 2 %: **{'met' if goal_ovh else 'missed'}** ({100 * st['master_overhead_seconds'] / st['wall_seconds']:.2f} %).")
+          f"overhead < 2 %: **{'met' if goal_ovh else 'missed'}** by the run.json figure "
+          f"({100 * st['master_overhead_seconds'] / st['wall_seconds']:.2f} %)" + (
+              f"; by the oscillator measurement {osc_share:.2f} % (**{'met' if osc_share < 2 else 'missed'}**)." if osc_share is not None else "."))
     elif wv:
         w("The FMPy master was not run (--no-python or it failed).")
     Path(a.doc).write_text("\n".join(L) + "\n")
