@@ -124,20 +124,56 @@ struct VarInfo {
 }
 
 /// The variable table derived from the model description: (base type, value reference) → info.
+/// Value references are small and dense in practice (ours are indices), so each base type has a
+/// directly indexed vector; a reference beyond `DENSE_LIMIT` falls back to a hash map. This lookup runs
+/// for every value of every fmi2Get/Set call.
 struct VarTable {
-    map: HashMap<(BaseType, u32), VarInfo>,
+    dense: [Vec<Option<VarInfo>>; 4],
+    sparse: HashMap<(BaseType, u32), VarInfo>,
     names: Vec<String>,
+}
+
+const DENSE_LIMIT: u32 = 1 << 16;
+
+fn type_index(bt: BaseType) -> usize {
+    match bt {
+        BaseType::Real => 0,
+        BaseType::Integer => 1,
+        BaseType::Boolean => 2,
+        BaseType::String => 3,
+    }
 }
 
 impl VarTable {
     fn new(md: &ModelDescription) -> Self {
-        let mut map = HashMap::new();
+        let mut dense: [Vec<Option<VarInfo>>; 4] = Default::default();
+        let mut sparse = HashMap::new();
         let mut names = Vec::new();
         for v in &md.model_variables {
             names.push(v.name.clone());
-            map.insert((v.kind.base_type(), v.value_reference), VarInfo { causality: v.causality, variability: v.variability, name_idx: names.len() - 1 });
+            let info = VarInfo { causality: v.causality, variability: v.variability, name_idx: names.len() - 1 };
+            let bt = v.kind.base_type();
+            if v.value_reference < DENSE_LIMIT {
+                let d = &mut dense[type_index(bt)];
+                let k = v.value_reference as usize;
+                if d.len() <= k {
+                    d.resize(k + 1, None);
+                }
+                d[k] = Some(info);
+            } else {
+                sparse.insert((bt, v.value_reference), info);
+            }
         }
-        VarTable { map, names }
+        VarTable { dense, sparse, names }
+    }
+
+    #[inline]
+    fn get(&self, bt: BaseType, vr: u32) -> Option<VarInfo> {
+        if vr < DENSE_LIMIT {
+            self.dense[type_index(bt)].get(vr as usize).copied().flatten()
+        } else {
+            self.sparse.get(&(bt, vr)).copied()
+        }
     }
 }
 
@@ -215,8 +251,8 @@ impl<M: Model> Instance<M> {
     }
 
     fn var(&self, func: &str, bt: BaseType, vr: u32) -> Result<VarInfo, fmi2Status> {
-        match self.vars.map.get(&(bt, vr)) {
-            Some(v) => Ok(*v),
+        match self.vars.get(bt, vr) {
+            Some(v) => Ok(v),
             None => Err(self.reject(func, &format!("there is no {} variable with value reference {}", bt, vr))),
         }
     }
