@@ -46,6 +46,7 @@ def schemes(direction, stack_mass):
 
 
 SNAPSHOT = {}
+EXTRA = {}
 
 
 def snapshot(work):
@@ -252,6 +253,11 @@ def main():
                     key = f"{sc}-{'kk' if d == 'kinetic-kinematic' else 'KK'}-{label.replace(' ', '').replace(',', '').replace('=', '').replace('+', '-').replace('.', '')}-{h * 1e3:g}ms"
                     r = R.run(key, sc, d, h, args, stop)
                     res[(sc, d, label, h)] = (metrics(r, ref, stop), r)
+    # 3. where the fluctuation comes from: the same GS 1 ms waves-2m run without seal Coulomb friction
+    ref = refs[("waves-2m", REF_STEPS[0])]
+    nofric = R.run("waves-2m-kk-GS-nocoulomb-1ms", "waves-2m", "kinetic-kinematic", 0.001,
+                   GS + ["--set", "tensioner.friction.coulomb=0"], stop_waves)
+    EXTRA["no_coulomb"] = metrics(nofric, ref, stop_waves)
     # convergence of the reference
     refconv = {}
     for sc, stop in (("calm-disconnect", stop_calm), ("waves-2m", stop_waves)):
@@ -444,8 +450,11 @@ def findings(res, refs, stack_mass):
     rw = refs[("waves-2m", REF_STEPS[0])]["m"]
     w("### Tension fluctuation\n")
     w(f"The strongly coupled reference itself shows a top-tension deviation from the {SMOOTH:g} s moving average of "
-      f"{pct(rw.get('fluct_rms'), 3)} % RMS and {pct(rw.get('fluct_peak'), 3)} % peak on waves-2m: that is physical "
-      "high-frequency content of the riser top (axial line dynamics under the heaving platform), not the exchange. "
+      f"{pct(rw.get('fluct_rms'), 3)} % RMS and {pct(rw.get('fluct_peak'), 3)} % peak on waves-2m: that is physical, "
+      "not the exchange. It is the seal friction reversing: at each turn of the stroke the smoothed Coulomb force "
+      "(3 kN, about 0.8 % of the tension) changes sign within a few mm/s. The same GS 1 ms run with "
+      "`tensioner.friction.coulomb=0` shows "
+      f"{pct(EXTRA['no_coulomb'].get('fluct_rms'), 4)} % RMS and {pct(EXTRA['no_coulomb'].get('fluct_peak'), 4)} % peak. "
       "The exchange-induced part is the deviation from the reference (`dev ref`); for GS it is "
       + ", ".join(f"{pct(get('waves-2m', d, 'GS', h).get('dev_ref_peak'), 3)} % at {h * 1e3:g} ms" for h in STEPS)
       + ". On calm-disconnect nothing moves while connected, so both measures are zero there.\n")
