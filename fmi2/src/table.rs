@@ -122,3 +122,80 @@ macro_rules! real_param {
             get: |f| f.$($field).+, set: Some(|f, v| f.$($field).+ = v) }
     };
 }
+
+/// An FMU whose variables are a [`Table`]: the variable-access half of [`crate::Model`] in one place.
+/// Implement this, then write `fmi2::table_access!();` inside `impl Model for …`.
+pub trait TableModel: Sized + 'static {
+    fn table() -> &'static Table<Self>;
+    /// Bring derived values (outputs, calculated parameters) up to date before a read.
+    fn refresh(&mut self) -> ModelResult<()>;
+    /// A parameter was set (only possible before fmi2ExitInitializationMode, which the export layer
+    /// enforces): discard whatever was derived from the old value.
+    fn parameters_changed(&mut self);
+    /// An input was set: outputs that depend on it are stale.
+    fn inputs_changed(&mut self);
+}
+
+fn after_set<F: TableModel>(f: &mut F, causality: Option<Causality>) {
+    match causality {
+        Some(Causality::Parameter) => f.parameters_changed(),
+        Some(Causality::Input) => f.inputs_changed(),
+        _ => {}
+    }
+}
+
+pub fn read_real<F: TableModel>(f: &mut F, vr: u32) -> ModelResult<f64> {
+    f.refresh()?;
+    F::table().get_real(f, vr)
+}
+pub fn write_real<F: TableModel>(f: &mut F, vr: u32, x: f64) -> ModelResult<()> {
+    let c = F::table().reals.get(vr as usize).map(|r| r.causality);
+    F::table().set_real(f, vr, x)?;
+    after_set(f, c);
+    Ok(())
+}
+pub fn read_integer<F: TableModel>(f: &mut F, vr: u32) -> ModelResult<i32> {
+    f.refresh()?;
+    F::table().get_integer(f, vr)
+}
+pub fn write_integer<F: TableModel>(f: &mut F, vr: u32, x: i32) -> ModelResult<()> {
+    let c = F::table().integers.get(vr as usize).map(|r| r.causality);
+    F::table().set_integer(f, vr, x)?;
+    after_set(f, c);
+    Ok(())
+}
+pub fn read_boolean<F: TableModel>(f: &mut F, vr: u32) -> ModelResult<bool> {
+    f.refresh()?;
+    F::table().get_boolean(f, vr)
+}
+pub fn write_boolean<F: TableModel>(f: &mut F, vr: u32, x: bool) -> ModelResult<()> {
+    let c = F::table().booleans.get(vr as usize).map(|r| r.causality);
+    F::table().set_boolean(f, vr, x)?;
+    after_set(f, c);
+    Ok(())
+}
+
+/// The six variable-access methods of [`crate::Model`] for a [`TableModel`].
+#[macro_export]
+macro_rules! table_access {
+    () => {
+        fn get_real(&mut self, vr: u32) -> $crate::ModelResult<f64> {
+            $crate::table::read_real(self, vr)
+        }
+        fn set_real(&mut self, vr: u32, v: f64) -> $crate::ModelResult<()> {
+            $crate::table::write_real(self, vr, v)
+        }
+        fn get_integer(&mut self, vr: u32) -> $crate::ModelResult<i32> {
+            $crate::table::read_integer(self, vr)
+        }
+        fn set_integer(&mut self, vr: u32, v: i32) -> $crate::ModelResult<()> {
+            $crate::table::write_integer(self, vr, v)
+        }
+        fn get_boolean(&mut self, vr: u32) -> $crate::ModelResult<bool> {
+            $crate::table::read_boolean(self, vr)
+        }
+        fn set_boolean(&mut self, vr: u32, v: bool) -> $crate::ModelResult<()> {
+            $crate::table::write_boolean(self, vr, v)
+        }
+    };
+}

@@ -44,7 +44,7 @@ macro_rules! output {
 }
 macro_rules! input {
     ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.inp.$field, set: Some(|f: &mut RiserFmu, v| { f.inp.$field = v; f.fresh = false; }) }
+        Real { name: $name, causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.inp.$field, set: Some(|f: &mut RiserFmu, v| f.inp.$field = v) }
     };
 }
 macro_rules! calc {
@@ -163,7 +163,7 @@ static INTEGERS: &[Integer<RiserFmu>] = &[
 
 static BOOLEANS: &[Boolean<RiserFmu>] = &[
     Boolean { name: "disconnect", causality: Input, variability: Discrete, description: "Release the LMRP when this becomes true (besides disconnect.time)",
-        get: |f: &RiserFmu| f.inp.disconnect, set: Some(|f: &mut RiserFmu, v| { f.inp.disconnect = v; f.fresh = false; }) },
+        get: |f: &RiserFmu| f.inp.disconnect, set: Some(|f: &mut RiserFmu, v| f.inp.disconnect = v) },
     Boolean { name: "disconnected", causality: Output, variability: Discrete, description: "True once the LMRP has been released (connect to tensioner.arv.trigger)",
         get: |f: &RiserFmu| f.out.disconnected, set: None },
 ];
@@ -235,6 +235,21 @@ impl RiserFmu {
     }
 }
 
+impl fmi2::table::TableModel for RiserFmu {
+    fn table() -> &'static Table<Self> {
+        &TABLE
+    }
+    fn refresh(&mut self) -> ModelResult<()> {
+        RiserFmu::refresh(self)
+    }
+    fn parameters_changed(&mut self) {
+        self.invalidate();
+    }
+    fn inputs_changed(&mut self) {
+        self.fresh = false;
+    }
+}
+
 impl Model for RiserFmu {
     fn model_description() -> ModelDescription {
         let mut md = ModelDescription::co_simulation_fmu(
@@ -274,39 +289,7 @@ impl Model for RiserFmu {
         }
     }
 
-    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
-        self.refresh()?;
-        TABLE.get_real(self, vr)
-    }
-    fn set_real(&mut self, vr: u32, v: f64) -> ModelResult<()> {
-        let is_param = REALS.get(vr as usize).map(|r| r.causality == Parameter).unwrap_or(false);
-        TABLE.set_real(self, vr, v)?;
-        if is_param {
-            self.invalidate();
-        }
-        Ok(())
-    }
-    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
-        self.refresh()?;
-        TABLE.get_integer(self, vr)
-    }
-    fn set_integer(&mut self, vr: u32, v: i32) -> ModelResult<()> {
-        TABLE.set_integer(self, vr, v)?;
-        self.invalidate();
-        Ok(())
-    }
-    fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
-        self.refresh()?;
-        TABLE.get_boolean(self, vr)
-    }
-    fn set_boolean(&mut self, vr: u32, v: bool) -> ModelResult<()> {
-        let is_param = BOOLEANS.get(vr as usize).map(|r| r.causality == Parameter).unwrap_or(false);
-        TABLE.set_boolean(self, vr, v)?;
-        if is_param {
-            self.invalidate();
-        }
-        Ok(())
-    }
+    fmi2::table_access!();
 
     fn enter_initialization(&mut self, start_time: f64, _stop: Option<f64>) -> ModelResult<()> {
         self.start_time = start_time;

@@ -35,7 +35,7 @@ macro_rules! output {
 }
 macro_rules! input {
     ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.inp.$field, set: Some(|f: &mut TensionerFmu, v| { f.inp.$field = v; f.fresh = false; }) }
+        Real { name: $name, causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.inp.$field, set: Some(|f: &mut TensionerFmu, v| f.inp.$field = v) }
     };
 }
 
@@ -129,7 +129,7 @@ static BOOLEANS: &[Boolean<TensionerFmu>] = &[
     Boolean { name: "arv.enabled", causality: Parameter, variability: Fixed, description: "Anti-recoil valve present (off in the paper's basic system)",
         get: |f: &TensionerFmu| f.p.arv_enabled, set: Some(|f: &mut TensionerFmu, v| f.p.arv_enabled = v) },
     Boolean { name: "arv.trigger", causality: Input, variability: Discrete, description: "ARV trigger: the valve starts closing when this becomes true (connect riser.disconnected)",
-        get: |f: &TensionerFmu| f.inp.arv_trigger, set: Some(|f: &mut TensionerFmu, v| { f.inp.arv_trigger = v; f.fresh = false; }) },
+        get: |f: &TensionerFmu| f.inp.arv_trigger, set: Some(|f: &mut TensionerFmu, v| f.inp.arv_trigger = v) },
 ];
 
 /// The variable table of the FMU.
@@ -179,6 +179,21 @@ impl TensionerFmu {
     }
 }
 
+impl fmi2::table::TableModel for TensionerFmu {
+    fn table() -> &'static Table<Self> {
+        &TABLE
+    }
+    fn refresh(&mut self) -> ModelResult<()> {
+        TensionerFmu::refresh(self)
+    }
+    fn parameters_changed(&mut self) {
+        self.invalidate_model_if_initialising();
+    }
+    fn inputs_changed(&mut self) {
+        self.fresh = false;
+    }
+}
+
 impl Model for TensionerFmu {
     fn model_description() -> ModelDescription {
         let mut md = ModelDescription::co_simulation_fmu(
@@ -198,39 +213,7 @@ impl Model for TensionerFmu {
         TensionerFmu { p, mode_raw: 0, inp: m.inputs(), force_start: m.force_start(), out: m.outputs(), model: None, fresh: false }
     }
 
-    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
-        self.refresh()?;
-        TABLE.get_real(self, vr)
-    }
-    fn set_real(&mut self, vr: u32, v: f64) -> ModelResult<()> {
-        let is_param = TABLE.reals.get(vr as usize).map(|r| r.causality == Parameter).unwrap_or(false);
-        TABLE.set_real(self, vr, v)?;
-        if is_param {
-            self.invalidate_model_if_initialising();
-        }
-        Ok(())
-    }
-    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
-        self.refresh()?;
-        TABLE.get_integer(self, vr)
-    }
-    fn set_integer(&mut self, vr: u32, v: i32) -> ModelResult<()> {
-        TABLE.set_integer(self, vr, v)?;
-        self.invalidate_model_if_initialising();
-        Ok(())
-    }
-    fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
-        self.refresh()?;
-        TABLE.get_boolean(self, vr)
-    }
-    fn set_boolean(&mut self, vr: u32, v: bool) -> ModelResult<()> {
-        let is_param = BOOLEANS.get(vr as usize).map(|r| r.causality == Parameter).unwrap_or(false);
-        TABLE.set_boolean(self, vr, v)?;
-        if is_param {
-            self.invalidate_model_if_initialising();
-        }
-        Ok(())
-    }
+    fmi2::table_access!();
 
     fn exit_initialization(&mut self) -> ModelResult<()> {
         let m = self.build()?;
