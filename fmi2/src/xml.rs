@@ -77,27 +77,11 @@ impl Element {
                 Event::Start(s) => stack.push(start_to_element(&reader, &s)?),
                 Event::Empty(s) => {
                     let el = start_to_element(&reader, &s)?;
-                    match stack.last_mut() {
-                        Some(p) => p.children.push(el),
-                        None => {
-                            if root.is_some() {
-                                return Err(err(&reader, "more than one root element".into()));
-                            }
-                            root = Some(el)
-                        }
-                    }
+                    close(&mut stack, &mut root, el).map_err(|m| err(&reader, m))?;
                 }
                 Event::End(_) => {
                     let el = stack.pop().ok_or_else(|| err(&reader, "unbalanced end tag".into()))?;
-                    match stack.last_mut() {
-                        Some(p) => p.children.push(el),
-                        None => {
-                            if root.is_some() {
-                                return Err(err(&reader, "more than one root element".into()));
-                            }
-                            root = Some(el)
-                        }
-                    }
+                    close(&mut stack, &mut root, el).map_err(|m| err(&reader, m))?;
                 }
                 Event::Text(t) => {
                     if let Some(p) = stack.last_mut() {
@@ -132,6 +116,16 @@ impl Element {
         s.push('\n');
         s
     }
+}
+
+/// A finished element goes to its parent, or becomes the root (only once).
+fn close(stack: &mut [Element], root: &mut Option<Element>, el: Element) -> Result<(), String> {
+    match stack.last_mut() {
+        Some(p) => p.children.push(el),
+        None if root.is_some() => return Err("more than one root element".into()),
+        None => *root = Some(el),
+    }
+    Ok(())
 }
 
 fn start_to_element(reader: &Reader<&[u8]>, s: &BytesStart) -> Result<Element, XmlError> {
