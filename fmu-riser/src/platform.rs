@@ -266,6 +266,36 @@ mod tests {
         assert!(err < 1e-4);
     }
 
+    /// Free heave decay with the additional linear damping ratio ζ (drag off): successive maxima of
+    /// z = A·e^(−ζω t)·cos(ω_d t − φ) are one damped period apart, so their ratio is exactly
+    /// exp(−2πζ/√(1 − ζ²)) (logarithmic decrement). Velocity Verlet evaluates the damper with the
+    /// half-kicked velocity, an O(ω·dt) ≈ 1e-3 error in the decay rate; the sampled maxima add
+    /// (ω·dt)²/8 ≈ 1e-7. Tolerance 2e-3 on the decrement.
+    #[test]
+    fn heave_damping_ratio_gives_the_logarithmic_decrement() {
+        let zeta = 0.1;
+        let mut p = params();
+        p.heave_damping_ratio = zeta;
+        let m = p.rho * Spar::displaced_volume(&p);
+        let s = Spar::new(p, m).unwrap();
+        let mut peaks = Vec::new();
+        let mut w = [0.0f64; 3];
+        run_heave(&s, 0.5, 0.0, 1e-3, 40_000, 0.0, 0.0, 0.0, |_, z| {
+            w = [w[1], w[2], z];
+            if w[1] > w[0] && w[1] >= w[2] && w[1] > 0.0 {
+                peaks.push(w[1]);
+            }
+        });
+        assert!(peaks.len() >= 4, "{} maxima", peaks.len());
+        let exact = 2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt();
+        for pair in peaks.windows(2).take(3) {
+            let meas = (pair[0] / pair[1]).ln();
+            let err = (meas - exact).abs() / exact;
+            eprintln!("spar heave damping: decrement exact {exact:.5}, measured {meas:.5}, rel err {err:.2e}");
+            assert!(err < 2e-3);
+        }
+    }
+
     /// Heave RAO in a regular wave (drag off) from the keel Froude–Krylov force and the keel's
     /// added-mass inertia on the fluid acceleration ẇ = −ω²a·sinh(k(h − d))/sinh(kh)·cos ωt:
     /// F/a = ρgA·cosh(k(h − d))/cosh(kh) − a33·ω²·sinh(k(h − d))/sinh(kh), Z/a = (F/a)/(C33 − ω²(m + a33)).
