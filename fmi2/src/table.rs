@@ -10,6 +10,8 @@ use crate::export::{ModelError, ModelResult};
 /// A Real variable row.
 pub struct Real<F> {
     pub name: &'static str,
+    /// The model field behind a parameter (as the model names it in its errors), or "".
+    pub field: &'static str,
     pub causality: Causality,
     pub variability: Variability,
     pub unit: &'static str,
@@ -22,6 +24,8 @@ pub struct Real<F> {
 /// An Integer variable row.
 pub struct Integer<F> {
     pub name: &'static str,
+    /// The model field behind a parameter, or "".
+    pub field: &'static str,
     pub causality: Causality,
     pub variability: Variability,
     pub description: &'static str,
@@ -32,6 +36,8 @@ pub struct Integer<F> {
 /// A Boolean variable row.
 pub struct Boolean<F> {
     pub name: &'static str,
+    /// The model field behind a parameter, or "".
+    pub field: &'static str,
     pub causality: Causality,
     pub variability: Variability,
     pub description: &'static str,
@@ -111,16 +117,76 @@ impl<F> Table<F> {
     pub fn boolean_vr(&self, name: &str) -> Option<u32> {
         self.booleans.iter().position(|r| r.name == name).map(|k| k as u32)
     }
+    /// The FMI variable behind a model field, so that a model's parameter error names what the user set.
+    pub fn variable_for_field(&self, field: &str) -> Option<&'static str> {
+        let hit = |f: &'static str, n: &'static str| (!f.is_empty() && f == field).then_some(n);
+        self.reals
+            .iter()
+            .find_map(|r| hit(r.field, r.name))
+            .or_else(|| self.integers.iter().find_map(|r| hit(r.field, r.name)))
+            .or_else(|| self.booleans.iter().find_map(|r| hit(r.field, r.name)))
+    }
 }
 
-/// Shorthand constructors for table rows, usable in `const`/`static` context.
-#[macro_export]
-macro_rules! real_param {
-    ($name:literal, $unit:literal, $desc:literal, $($field:ident).+) => {
-        $crate::table::Real { name: $name, causality: $crate::description::Causality::Parameter,
-            variability: $crate::description::Variability::Fixed, unit: $unit, description: $desc,
-            get: |f| f.$($field).+, set: Some(|f, v| f.$($field).+ = v) }
-    };
+/// The physics model behind a table FMU: inputs in, outputs out.
+pub trait Physics {
+    type Inputs: Copy;
+    type Outputs: Copy;
+    fn set_inputs(&mut self, i: Self::Inputs);
+    fn outputs(&self) -> Self::Outputs;
+}
+
+/// The model of an FMU, built from its parameters when first needed (so that fmi2Get* works in
+/// initialization mode) and discarded when a parameter changes, with its outputs for the current
+/// inputs recomputed only after a step or an input change.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct Lazy<M, O> {
+    model: Option<M>,
+    out: O,
+    fresh: bool,
+}
+
+impl<M: Physics<Outputs = O>, O: Copy> Lazy<M, O> {
+    pub fn new(out: O) -> Self {
+        Lazy { model: None, out, fresh: false }
+    }
+    /// The outputs as of the last [`update`](Self::update).
+    pub fn out(&self) -> &O {
+        &self.out
+    }
+    pub fn model(&self) -> Option<&M> {
+        self.model.as_ref()
+    }
+    /// Build with `build` unless there is a model, then bring the outputs up to date for `inputs`.
+    pub fn update(&mut self, inputs: M::Inputs, build: impl FnOnce() -> ModelResult<M>) -> ModelResult<()> {
+        if self.model.is_none() {
+            self.model = Some(build()?);
+            self.fresh = false;
+        }
+        if !self.fresh {
+            let m = self.model.as_mut().expect("built above");
+            m.set_inputs(inputs);
+            self.out = m.outputs();
+            self.fresh = true;
+        }
+        Ok(())
+    }
+    /// Parameters changed: the model has to be built again.
+    pub fn discard(&mut self) {
+        self.model = None;
+        self.fresh = false;
+    }
+    /// Inputs changed: the outputs are stale.
+    pub fn stale(&mut self) {
+        self.fresh = false;
+    }
+    /// The model, with `inputs` applied, to advance it (the outputs become stale).
+    pub fn model_for_step(&mut self, inputs: M::Inputs) -> ModelResult<&mut M> {
+        self.fresh = false;
+        let m = self.model.as_mut().ok_or_else(|| ModelError::new("the model is not initialised"))?;
+        m.set_inputs(inputs);
+        Ok(m)
+    }
 }
 
 /// An FMU whose variables are a [`Table`]: the variable-access half of [`crate::Model`] in one place.

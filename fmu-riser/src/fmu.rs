@@ -3,7 +3,7 @@
 
 use crate::system::{CouplingMode, Inputs, Outputs, Params, PayoutMode, RiserPlatform, SeaKind};
 use fmi2::description::{Causality::*, DefaultExperiment, ModelDescription, Variability::*};
-use fmi2::table::{Boolean, Integer, Real, Table};
+use fmi2::table::{Boolean, Integer, Lazy, Physics, Real, Table};
 use fmi2::{Model, ModelError, ModelResult};
 use serde::{Deserialize, Serialize};
 
@@ -23,38 +23,44 @@ pub struct RiserFmu {
     codes: Codes,
     inp: Inputs,
     start_time: f64,
-    model: Option<RiserPlatform>,
-    out: Outputs,
-    fresh: bool,
-    hull_mass: f64,
-    stack_mass: f64,
-    stack_weight: f64,
-    dt_used: f64,
+    lazy: Lazy<RiserPlatform, Outputs>,
+}
+
+impl Physics for RiserPlatform {
+    type Inputs = Inputs;
+    type Outputs = Outputs;
+    fn set_inputs(&mut self, i: Inputs) {
+        RiserPlatform::set_inputs(self, i)
+    }
+    fn outputs(&self) -> Outputs {
+        RiserPlatform::outputs(self)
+    }
 }
 
 macro_rules! param {
     ($name:literal, $unit:literal, $desc:literal, $($field:ident).+) => {
-        Real { name: $name, causality: Parameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &RiserFmu| f.p.$($field).+, set: Some(|f: &mut RiserFmu, v| f.p.$($field).+ = v) }
+        Real { name: $name, field: stringify!($($field).+), causality: Parameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &RiserFmu| f.p.$($field).+, set: Some(|f: &mut RiserFmu, v| f.p.$($field).+ = v) }
     };
 }
 macro_rules! output {
     ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, causality: Output, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.out.$field, set: None }
+        Real { name: $name, field: "", causality: Output, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.lazy.out().$field, set: None }
     };
 }
 macro_rules! input {
     ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.inp.$field, set: Some(|f: &mut RiserFmu, v| f.inp.$field = v) }
+        Real { name: $name, field: "", causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.inp.$field, set: Some(|f: &mut RiserFmu, v| f.inp.$field = v) }
     };
 }
+/// A calculated parameter read from the (initialised) model.
 macro_rules! calc {
-    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, causality: CalculatedParameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &RiserFmu| f.$field, set: None }
+    ($name:literal, $unit:literal, $desc:literal, $method:ident) => {
+        Real { name: $name, field: "", causality: CalculatedParameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &RiserFmu| f.lazy.model().map_or(f64::NAN, |m| m.$method()), set: None }
     };
 }
 macro_rules! int_param {
-    ($name:literal, $desc:literal, $get:expr, $set:expr) => {
-        Integer { name: $name, causality: Parameter, variability: Fixed, description: $desc, get: $get, set: Some($set) }
+    ($name:literal, $field:literal, $desc:literal, $get:expr, $set:expr) => {
+        Integer { name: $name, field: $field, causality: Parameter, variability: Fixed, description: $desc, get: $get, set: Some($set) }
     };
 }
 
@@ -144,95 +150,61 @@ static REALS: &[Real<RiserFmu>] = &[
     output!("wave.elevation", "m", "Wave elevation at the platform", wave_elevation),
     calc!("platform.hull_mass", "kg", "Hull mass from ballasting at the given draft in the static state", hull_mass),
     calc!("riser.stack_mass", "kg", "Mass of the disconnected stack (riser steel + LMRP)", stack_mass),
-    calc!("riser.stack_submerged_weight", "N", "Submerged weight of the disconnected stack", stack_weight),
-    calc!("solver.dt_used", "s", "Internal integration step in use", dt_used),
+    calc!("riser.stack_submerged_weight", "N", "Submerged weight of the disconnected stack", stack_submerged_weight),
+    calc!("solver.dt_used", "s", "Internal integration step in use", dt_internal),
 ];
 
 static INTEGERS: &[Integer<RiserFmu>] = &[
-    int_param!("waves.kind", "Sea state: 0 = calm, 1 = regular Airy waves, 2 = irregular JONSWAP", |f: &RiserFmu| f.codes.sea, |f: &mut RiserFmu, v| f.codes.sea = v),
-    int_param!("waves.seed", "JONSWAP random phase seed", |f: &RiserFmu| f.p.seed as i32, |f: &mut RiserFmu, v| f.p.seed = v as u32 as u64),
-    int_param!("waves.n_components", "JONSWAP component count", |f: &RiserFmu| f.p.n_components as i32, |f: &mut RiserFmu, v| f.p.n_components = v.max(0) as usize),
-    int_param!("riser.n_segments", "Number of riser segments", |f: &RiserFmu| f.p.n_segments as i32, |f: &mut RiserFmu, v| f.p.n_segments = v.max(0) as usize),
-    int_param!("spar.strips", "Number of Morison strips along the hull", |f: &RiserFmu| f.p.spar_strips as i32, |f: &mut RiserFmu, v| f.p.spar_strips = v.max(0) as usize),
-    int_param!("mooring.n_lines", "Number of mooring lines", |f: &RiserFmu| f.p.mooring.n_lines as i32, |f: &mut RiserFmu, v| f.p.mooring.n_lines = v.max(0) as usize),
-    int_param!("coupling.mode", "Exchange direction: 0 = payout rate in, tension out (kinetic-kinematic); 1 = wire force in, rod velocity out (kinematic-kinetic)", |f: &RiserFmu| f.codes.coupling, |f: &mut RiserFmu, v| f.codes.coupling = v),
-    int_param!("winch.payout_mode", "0 = integrate the payout rate; 1 = drift-free: payout input plus rate times the time since the communication point", |f: &RiserFmu| f.codes.payout_mode, |f: &mut RiserFmu, v| f.codes.payout_mode = v),
-    Integer { name: "endstop.contacts", causality: Output, variability: Discrete, description: "Number of end-stop contact episodes so far",
-        get: |f: &RiserFmu| f.out.endstop_contacts, set: None },
+    int_param!("waves.kind", "sea", "Sea state: 0 = calm, 1 = regular Airy waves, 2 = irregular JONSWAP", |f: &RiserFmu| f.codes.sea, |f: &mut RiserFmu, v| f.codes.sea = v),
+    int_param!("waves.seed", "seed", "JONSWAP random phase seed", |f: &RiserFmu| f.p.seed as i32, |f: &mut RiserFmu, v| f.p.seed = v as u32 as u64),
+    int_param!("waves.n_components", "n_components", "JONSWAP component count", |f: &RiserFmu| f.p.n_components as i32, |f: &mut RiserFmu, v| f.p.n_components = v.max(0) as usize),
+    int_param!("riser.n_segments", "n_segments", "Number of riser segments", |f: &RiserFmu| f.p.n_segments as i32, |f: &mut RiserFmu, v| f.p.n_segments = v.max(0) as usize),
+    int_param!("spar.strips", "spar_strips", "Number of Morison strips along the hull", |f: &RiserFmu| f.p.spar_strips as i32, |f: &mut RiserFmu, v| f.p.spar_strips = v.max(0) as usize),
+    int_param!("mooring.n_lines", "mooring.n_lines", "Number of mooring lines", |f: &RiserFmu| f.p.mooring.n_lines as i32, |f: &mut RiserFmu, v| f.p.mooring.n_lines = v.max(0) as usize),
+    int_param!("coupling.mode", "coupling", "Exchange direction: 0 = payout rate in, tension out (kinetic-kinematic); 1 = wire force in, rod velocity out (kinematic-kinetic)", |f: &RiserFmu| f.codes.coupling, |f: &mut RiserFmu, v| f.codes.coupling = v),
+    int_param!("winch.payout_mode", "payout_mode", "0 = integrate the payout rate; 1 = drift-free: payout input plus rate times the time since the communication point", |f: &RiserFmu| f.codes.payout_mode, |f: &mut RiserFmu, v| f.codes.payout_mode = v),
+    Integer { name: "endstop.contacts", field: "", causality: Output, variability: Discrete, description: "Number of end-stop contact episodes so far",
+        get: |f: &RiserFmu| f.lazy.out().endstop_contacts, set: None },
 ];
 
 static BOOLEANS: &[Boolean<RiserFmu>] = &[
-    Boolean { name: "disconnect", causality: Input, variability: Discrete, description: "Release the LMRP when this becomes true (besides disconnect.time)",
+    Boolean { name: "disconnect", field: "", causality: Input, variability: Discrete, description: "Release the LMRP when this becomes true (besides disconnect.time)",
         get: |f: &RiserFmu| f.inp.disconnect, set: Some(|f: &mut RiserFmu, v| f.inp.disconnect = v) },
-    Boolean { name: "disconnected", causality: Output, variability: Discrete, description: "True once the LMRP has been released (connect to tensioner.arv.trigger)",
-        get: |f: &RiserFmu| f.out.disconnected, set: None },
+    Boolean { name: "disconnected", field: "", causality: Output, variability: Discrete, description: "True once the LMRP has been released (connect to tensioner.arv.trigger)",
+        get: |f: &RiserFmu| f.lazy.out().disconnected, set: None },
 ];
 
 pub static TABLE: Table<RiserFmu> = Table { reals: REALS, integers: INTEGERS, booleans: BOOLEANS };
 
-/// Params field → FMI name, for messages (the model's errors name fields).
-fn fmi_name(field: &str) -> String {
-    let key = field.replace("mooring.", "");
-    let hit = REALS.iter().find(|r| {
-        let n = r.name.rsplit('.').next().unwrap_or("").to_ascii_lowercase().replace('_', "");
-        n == key.to_ascii_lowercase().replace('_', "")
-    });
-    match hit {
-        Some(r) => format!("{} (field {})", r.name, field),
-        None => field.to_string(),
-    }
+/// The model's parameters with the integer-coded choices decoded (validated).
+fn decode(p: &Params, codes: Codes) -> ModelResult<Params> {
+    let mut p = p.clone();
+    p.sea = match codes.sea {
+        0 => SeaKind::Calm,
+        1 => SeaKind::Regular,
+        2 => SeaKind::Jonswap,
+        v => return Err(ModelError::new(format!("parameter 'waves.kind' = {} is not valid: use 0 (calm), 1 (regular) or 2 (JONSWAP)", v))),
+    };
+    p.coupling = match codes.coupling {
+        0 => CouplingMode::PayoutRate,
+        1 => CouplingMode::Force,
+        v => return Err(ModelError::new(format!("parameter 'coupling.mode' = {} is not valid: use 0 (payout rate in) or 1 (force in)", v))),
+    };
+    p.payout_mode = match codes.payout_mode {
+        0 => PayoutMode::Rate,
+        1 => PayoutMode::DriftFree,
+        v => return Err(ModelError::new(format!("parameter 'winch.payout_mode' = {} is not valid: use 0 (rate) or 1 (drift-free)", v))),
+    };
+    Ok(p)
 }
 
-impl RiserFmu {
-    fn params(&self) -> ModelResult<Params> {
-        let mut p = self.p.clone();
-        p.sea = match self.codes.sea {
-            0 => SeaKind::Calm,
-            1 => SeaKind::Regular,
-            2 => SeaKind::Jonswap,
-            v => return Err(ModelError::new(format!("parameter 'waves.kind' = {} is not valid: use 0 (calm), 1 (regular) or 2 (JONSWAP)", v))),
-        };
-        p.coupling = match self.codes.coupling {
-            0 => CouplingMode::PayoutRate,
-            1 => CouplingMode::Force,
-            v => return Err(ModelError::new(format!("parameter 'coupling.mode' = {} is not valid: use 0 (payout rate in) or 1 (force in)", v))),
-        };
-        p.payout_mode = match self.codes.payout_mode {
-            0 => PayoutMode::Rate,
-            1 => PayoutMode::DriftFree,
-            v => return Err(ModelError::new(format!("parameter 'winch.payout_mode' = {} is not valid: use 0 (rate) or 1 (drift-free)", v))),
-        };
-        Ok(p)
-    }
-
-    fn build(&self) -> ModelResult<RiserPlatform> {
-        RiserPlatform::new(self.params()?, self.start_time)
-            .map_err(|e| ModelError::new(format!("parameter {} is not valid: {}", fmi_name(&e.field), e.reason)))
-    }
-
-    fn refresh(&mut self) -> ModelResult<()> {
-        if self.model.is_none() {
-            let m = self.build()?;
-            self.hull_mass = m.hull_mass();
-            self.stack_mass = m.stack_mass();
-            self.stack_weight = m.stack_submerged_weight();
-            self.dt_used = m.dt_internal();
-            self.model = Some(m);
-            self.fresh = false;
-        }
-        if !self.fresh {
-            let m = self.model.as_mut().expect("built above");
-            m.set_inputs(self.inp);
-            self.out = m.outputs();
-            self.fresh = true;
-        }
-        Ok(())
-    }
-
-    fn invalidate(&mut self) {
-        self.model = None;
-        self.fresh = false;
-    }
+/// A model built from the parameters as the host set them, in static equilibrium at `t_start`; a
+/// rejected parameter is named by its FMI variable.
+fn build(p: &Params, codes: Codes, t_start: f64) -> ModelResult<RiserPlatform> {
+    RiserPlatform::new(decode(p, codes)?, t_start).map_err(|e| {
+        let name = TABLE.variable_for_field(&e.field).unwrap_or(&e.field);
+        ModelError::new(format!("parameter '{}' is not valid: {}", name, e.reason))
+    })
 }
 
 impl fmi2::table::TableModel for RiserFmu {
@@ -240,13 +212,13 @@ impl fmi2::table::TableModel for RiserFmu {
         &TABLE
     }
     fn refresh(&mut self) -> ModelResult<()> {
-        RiserFmu::refresh(self)
+        self.lazy.update(self.inp, || build(&self.p, self.codes, self.start_time))
     }
     fn parameters_changed(&mut self) {
-        self.invalidate();
+        self.lazy.discard();
     }
     fn inputs_changed(&mut self) {
-        self.fresh = false;
+        self.lazy.stale();
     }
 }
 
@@ -279,13 +251,7 @@ impl Model for RiserFmu {
             codes,
             inp: Inputs::default(),
             start_time: 0.0,
-            model: None,
-            out: Outputs::default(),
-            fresh: false,
-            hull_mass: 0.0,
-            stack_mass: 0.0,
-            stack_weight: 0.0,
-            dt_used: 0.0,
+            lazy: Lazy::new(Outputs::default()),
         }
     }
 
@@ -293,21 +259,18 @@ impl Model for RiserFmu {
 
     fn enter_initialization(&mut self, start_time: f64, _stop: Option<f64>) -> ModelResult<()> {
         self.start_time = start_time;
-        self.invalidate();
+        self.lazy.discard();
         Ok(())
     }
 
     fn exit_initialization(&mut self) -> ModelResult<()> {
-        self.invalidate();
-        self.refresh()
+        // Build from the final parameters (and report their errors here, as the standard wants).
+        self.lazy.discard();
+        fmi2::table::TableModel::refresh(self)
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()> {
-        let m = self.model.as_mut().ok_or_else(|| ModelError::new("the model is not initialised"))?;
-        m.set_inputs(self.inp);
-        m.step(t, h).map_err(|e| ModelError::new(e.to_string()))?;
-        self.fresh = false;
-        Ok(())
+        self.lazy.model_for_step(self.inp)?.step(t, h).map_err(|e| ModelError::new(e.to_string()))
     }
 }
 

@@ -3,7 +3,7 @@
 
 use crate::model::{Inputs, Mode, Outputs, Params, Tensioner};
 use fmi2::description::{Causality::*, DefaultExperiment, ModelDescription, Variability::*};
-use fmi2::table::{Boolean, Integer, Real, Table};
+use fmi2::table::{Boolean, Integer, Lazy, Physics, Real, Table};
 use fmi2::{Model, ModelError, ModelResult};
 use serde::{Deserialize, Serialize};
 
@@ -16,43 +16,35 @@ pub struct TensionerFmu {
     /// `coupling.mode` as set (validated at fmi2ExitInitializationMode).
     mode_raw: i32,
     inp: Inputs,
-    model: Option<Tensioner>,
-    /// Outputs of `model` for the current inputs; refreshed lazily after a step or an input change.
-    out: Outputs,
-    force_start: f64,
-    fresh: bool,
+    lazy: Lazy<Tensioner, Outputs>,
+}
+
+impl Physics for Tensioner {
+    type Inputs = Inputs;
+    type Outputs = Outputs;
+    fn set_inputs(&mut self, i: Inputs) {
+        Tensioner::set_inputs(self, i)
+    }
+    fn outputs(&self) -> Outputs {
+        Tensioner::outputs(self)
+    }
 }
 
 macro_rules! param {
     ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, causality: Parameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.p.$field, set: Some(|f: &mut TensionerFmu, v| f.p.$field = v) }
+        Real { name: $name, field: stringify!($field), causality: Parameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.p.$field, set: Some(|f: &mut TensionerFmu, v| f.p.$field = v) }
     };
 }
 macro_rules! output {
     ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, causality: Output, variability: Continuous, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.out.$field, set: None }
+        Real { name: $name, field: "", causality: Output, variability: Continuous, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.lazy.out().$field, set: None }
     };
 }
 macro_rules! input {
     ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.inp.$field, set: Some(|f: &mut TensionerFmu, v| f.inp.$field = v) }
+        Real { name: $name, field: "", causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.inp.$field, set: Some(|f: &mut TensionerFmu, v| f.inp.$field = v) }
     };
 }
-
-/// (Params field, FMI name) for messages: a rejected parameter is named as the user set it.
-const FIELD_NAMES: &[(&str, &str)] = &[
-    ("a_ann", "cylinder.A_ann"), ("d_rod", "cylinder.d_rod"), ("stroke", "cylinder.stroke"), ("y0", "cylinder.y0"),
-    ("dead_length", "cylinder.dead_length"), ("m_piston", "piston.mass"), ("m_interface", "interface.mass"),
-    ("v_lpv", "lpv.V"), ("p_lpv0", "lpv.p0"), ("t_lpv0", "lpv.T0"), ("ha_lpv", "lpv.hA"),
-    ("v_hpv", "hpv.V"), ("p_hpv0", "hpv.p0"), ("t_hpv0", "hpv.T0"), ("ha_hpv", "hpv.hA"),
-    ("a_acc", "accumulator.A"), ("v_acc_gas0", "accumulator.V_gas0"), ("c_acc", "accumulator.c"),
-    ("rho_oil", "oil.rho"), ("beta_oil", "oil.beta"), ("oil_compressible", "oil.compressible"), ("cd_line", "line.Cd"),
-    ("a_line", "line.A"), ("q_laminar", "line.Q_laminar"), ("arv_enabled", "arv.enabled"), ("a_arv", "arv.A"),
-    ("t_arv_close", "arv.t_close"), ("k_stop", "endstop.k"), ("d_stop", "endstop.d"), ("f_coulomb", "friction.coulomb"),
-    ("v_coulomb", "friction.v_coulomb"), ("c_viscous", "friction.viscous"), ("t_amb", "env.T_amb"), ("p_amb", "env.p_amb"),
-    ("g", "env.g"), ("r_gas", "gas.R"), ("cv_gas", "gas.cv"), ("mode", "coupling.mode"), ("h_max", "solver.h_max"),
-    ("rel_tol", "solver.rel_tol"),
-];
 
 static REALS: &[Real<TensionerFmu>] = &[
     param!("cylinder.A_ann", "m2", "Annulus (gland-side, oil) area; default sized so that cylinder.force_start is the 374 kN static tension", a_ann),
@@ -110,25 +102,25 @@ static REALS: &[Real<TensionerFmu>] = &[
     output!("endstop.force", "N", "End-stop contact force (positive pushes the rod out, at the cap end)", endstop_force),
     output!("arv.area", "m2", "Current ARV flow area", arv_area),
     output!("rod.force_out", "N", "Rod force the riser side must feel; kinematic-kinetic mode output", rod_force),
-    Real { name: "cylinder.force_start", causality: CalculatedParameter, variability: Fixed, unit: "N",
+    Real { name: "cylinder.force_start", field: "", causality: CalculatedParameter, variability: Fixed, unit: "N",
         description: "Rod force that holds the piston at rest at y0 with the gas at its start state (the static wire tension)",
-        get: |f: &TensionerFmu| f.force_start, set: None },
+        get: |f: &TensionerFmu| f.lazy.model().map_or(f64::NAN, |m| m.force_start()), set: None },
 ];
 
 static INTEGERS: &[Integer<TensionerFmu>] = &[
-    Integer { name: "coupling.mode", causality: Parameter, variability: Fixed,
+    Integer { name: "coupling.mode", field: "mode", causality: Parameter, variability: Fixed,
         description: "Exchange direction: 0 = force in, velocity out (kinetic-kinematic, default); 1 = velocity in, force out (kinematic-kinetic)",
         get: |f: &TensionerFmu| f.mode_raw, set: Some(|f: &mut TensionerFmu, v| f.mode_raw = v) },
-    Integer { name: "endstop.contacts", causality: Output, variability: Discrete,
-        description: "Number of end-stop contact episodes so far (both ends)", get: |f: &TensionerFmu| f.out.endstop_contacts, set: None },
+    Integer { name: "endstop.contacts", field: "", causality: Output, variability: Discrete,
+        description: "Number of end-stop contact episodes so far (both ends)", get: |f: &TensionerFmu| f.lazy.out().endstop_contacts, set: None },
 ];
 
 static BOOLEANS: &[Boolean<TensionerFmu>] = &[
-    Boolean { name: "oil.compressible", causality: Parameter, variability: Fixed, description: "Oil compressibility with bulk modulus oil.beta as an extra pressure state",
+    Boolean { name: "oil.compressible", field: "oil_compressible", causality: Parameter, variability: Fixed, description: "Oil compressibility with bulk modulus oil.beta as an extra pressure state",
         get: |f: &TensionerFmu| f.p.oil_compressible, set: Some(|f: &mut TensionerFmu, v| f.p.oil_compressible = v) },
-    Boolean { name: "arv.enabled", causality: Parameter, variability: Fixed, description: "Anti-recoil valve present (off in the paper's basic system)",
+    Boolean { name: "arv.enabled", field: "arv_enabled", causality: Parameter, variability: Fixed, description: "Anti-recoil valve present (off in the paper's basic system)",
         get: |f: &TensionerFmu| f.p.arv_enabled, set: Some(|f: &mut TensionerFmu, v| f.p.arv_enabled = v) },
-    Boolean { name: "arv.trigger", causality: Input, variability: Discrete, description: "ARV trigger: the valve starts closing when this becomes true (connect riser.disconnected)",
+    Boolean { name: "arv.trigger", field: "", causality: Input, variability: Discrete, description: "ARV trigger: the valve starts closing when this becomes true (connect riser.disconnected)",
         get: |f: &TensionerFmu| f.inp.arv_trigger, set: Some(|f: &mut TensionerFmu, v| f.inp.arv_trigger = v) },
 ];
 
@@ -143,40 +135,15 @@ fn mode_from(raw: i32) -> ModelResult<Mode> {
     }
 }
 
-impl TensionerFmu {
-    /// A model built from the current parameters (validated), as the host has set them.
-    fn build(&self) -> ModelResult<Tensioner> {
-        let mut p = self.p.clone();
-        p.mode = mode_from(self.mode_raw)?;
-        Tensioner::new(p).map_err(|e| {
-            let name = FIELD_NAMES.iter().find(|(f, _)| *f == e.field).map(|(_, n)| *n).unwrap_or(e.field);
-            ModelError::new(format!("parameter '{}' = {} is not valid: {}", name, e.value, e.reason))
-        })
-    }
-
-    /// Make sure `model` and `out` reflect the parameters and inputs (lazily, for fmi2Get*).
-    fn refresh(&mut self) -> ModelResult<()> {
-        if self.model.is_none() {
-            let m = self.build()?;
-            self.force_start = m.force_start();
-            self.model = Some(m);
-            self.fresh = false;
-        }
-        if !self.fresh {
-            let m = self.model.as_mut().expect("built above");
-            m.set_inputs(self.inp);
-            self.out = m.outputs();
-            self.fresh = true;
-        }
-        Ok(())
-    }
-
-    fn invalidate_model_if_initialising(&mut self) {
-        // Parameters can change only before fmi2ExitInitializationMode (fixed parameters, enforced by
-        // the export layer); any change discards the provisional model built for fmi2Get* calls.
-        self.model = None;
-        self.fresh = false;
-    }
+/// A model built from the parameters as the host set them (validated); a rejected parameter is named
+/// as the user knows it, by its FMI variable.
+fn build(p: &Params, mode_raw: i32) -> ModelResult<Tensioner> {
+    let mut p = p.clone();
+    p.mode = mode_from(mode_raw)?;
+    Tensioner::new(p).map_err(|e| {
+        let name = TABLE.variable_for_field(e.field).unwrap_or(e.field);
+        ModelError::new(format!("parameter '{}' = {} is not valid: {}", name, e.value, e.reason))
+    })
 }
 
 impl fmi2::table::TableModel for TensionerFmu {
@@ -184,13 +151,13 @@ impl fmi2::table::TableModel for TensionerFmu {
         &TABLE
     }
     fn refresh(&mut self) -> ModelResult<()> {
-        TensionerFmu::refresh(self)
+        self.lazy.update(self.inp, || build(&self.p, self.mode_raw))
     }
     fn parameters_changed(&mut self) {
-        self.invalidate_model_if_initialising();
+        self.lazy.discard();
     }
     fn inputs_changed(&mut self) {
-        self.fresh = false;
+        self.lazy.stale();
     }
 }
 
@@ -209,27 +176,22 @@ impl Model for TensionerFmu {
 
     fn instantiate(_name: &str, _res: &str) -> Self {
         let p = Params::default();
-        let m = Tensioner::new(p.clone()).expect("the reference parameters are valid");
-        TensionerFmu { p, mode_raw: 0, inp: m.inputs(), force_start: m.force_start(), out: m.outputs(), model: None, fresh: false }
+        // The inputs start at the static holding force, so the FMU is at rest if nobody sets them.
+        let inp = Tensioner::new(p.clone()).expect("the reference parameters are valid").inputs();
+        TensionerFmu { p, mode_raw: 0, inp, lazy: Lazy::new(Outputs::default()) }
     }
 
     fmi2::table_access!();
 
     fn exit_initialization(&mut self) -> ModelResult<()> {
-        let m = self.build()?;
-        self.force_start = m.force_start();
-        self.model = Some(m);
-        self.fresh = false;
-        self.refresh()
+        // Build from the final parameters (and report their errors here, as the standard wants).
+        self.lazy.discard();
+        fmi2::table::TableModel::refresh(self)
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> ModelResult<()> {
-        let m = self.model.as_mut().ok_or_else(|| ModelError::new("the model is not initialised"))?;
-        m.set_inputs(self.inp);
         // The model validates its inputs and leaves its state unchanged on error.
-        m.step(h).map_err(|e| ModelError::new(e.to_string()))?;
-        self.fresh = false;
-        Ok(())
+        self.lazy.model_for_step(self.inp)?.step(h).map_err(|e| ModelError::new(e.to_string()))
     }
 }
 
