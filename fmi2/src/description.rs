@@ -699,7 +699,7 @@ impl ModelDescription {
             p.push("neither <CoSimulation> nor <ModelExchange> is present".into());
         }
         if let Some(cs) = &self.co_simulation {
-            if cs.model_identifier.is_empty() || !cs.model_identifier.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            if !is_c_identifier(&cs.model_identifier) {
                 p.push(format!("CoSimulation modelIdentifier '{}' is not a valid C identifier", cs.model_identifier));
             }
         }
@@ -1028,6 +1028,14 @@ fn fnv1a(bytes: &[u8], seed: u64) -> u64 {
         h = h.wrapping_mul(0x100000001b3);
     }
     h
+}
+
+/// True for a C identifier, `[A-Za-z_][A-Za-z0-9_]*` (FMI 2.0, section 2.2.1: the
+/// modelIdentifier "must be a valid C function identifier"). ASCII only, so it can name no
+/// path; an importer must refuse any other identifier before it builds a binary path from it.
+pub fn is_c_identifier(s: &str) -> bool {
+    let mut b = s.bytes();
+    matches!(b.next(), Some(c) if c.is_ascii_alphabetic() || c == b'_') && b.all(|c| c.is_ascii_alphanumeric() || c == b'_')
 }
 
 #[cfg(test)]

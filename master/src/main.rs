@@ -290,7 +290,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         })
         .collect::<Result<_>>()?;
 
-    let out_dir = a.output.clone().unwrap_or_else(|| PathBuf::from("out").join(&sys_name));
+    let out_dir = a.output.clone().unwrap_or_else(|| output::default_output_dir(&sys_name));
     std::fs::create_dir_all(&out_dir).with_context(|| format!("cannot create the output directory {}", out_dir.display()))?;
 
     let instances = std::mem::take(&mut sys.instances);

@@ -33,6 +33,10 @@ pub enum ImportError {
     WrongVersion { path: PathBuf, found: String },
     #[error("{}: the FMU has no <CoSimulation> element (Model Exchange only); export it for Co-Simulation", path.display())]
     NoCoSimulation { path: PathBuf },
+    #[error("{}: modelIdentifier '{identifier}' is not a C identifier ([A-Za-z_][A-Za-z0-9_]*), as FMI 2.0 requires; it names the binary, so the FMU was rejected before any code was loaded", path.display())]
+    BadIdentifier { path: PathBuf, identifier: String },
+    #[error("{}: the binary '{}' resolves outside the unpacked archive; the FMU was rejected before any code was loaded", path.display(), binary.display())]
+    BinaryOutsideArchive { path: PathBuf, binary: PathBuf },
     #[error("{}: missing binary '{expected}' for this platform; the FMU must contain binaries/{platform}/<modelIdentifier>.so (modelIdentifier '{identifier}')", path.display())]
     MissingBinary { path: PathBuf, expected: String, platform: String, identifier: String },
     #[error("{}: cannot load the shared library: {message}", path.display())]
@@ -277,6 +281,8 @@ pub fn file_uri(path: &Path) -> String {
     out
 }
 
+pub use fmi2::description::is_c_identifier;
+
 /// Reads and checks the model description of an archive without loading any binary.
 pub fn read_description(path: &Path) -> Result<ModelDescription, ImportError> {
     let bytes = unpack::read_entry(path, "modelDescription.xml", 64 << 20)?
@@ -299,8 +305,13 @@ fn parse_description(path: &Path, bytes: &[u8]) -> Result<ModelDescription, Impo
     if md.fmi_version != "2.0" {
         return Err(ImportError::WrongVersion { path: path.to_path_buf(), found: md.fmi_version.clone() });
     }
-    if md.co_simulation.is_none() {
+    let Some(cs) = &md.co_simulation else {
         return Err(ImportError::NoCoSimulation { path: path.to_path_buf() });
+    };
+    // The identifier becomes a file name (binaries/<platform>/<modelIdentifier>.so): anything
+    // but a C identifier could be an absolute path or climb out of the archive.
+    if !is_c_identifier(&cs.model_identifier) {
+        return Err(ImportError::BadIdentifier { path: path.to_path_buf(), identifier: cs.model_identifier.clone() });
     }
     Ok(md)
 }
@@ -330,6 +341,13 @@ impl Fmu {
         let warnings = md.check();
         let fmu = Fmu { path: path.to_path_buf(), description: md, dir, api: None, warnings };
         let lib = fmu.binary_path();
+        // Defence in depth behind the identifier check: the binary must resolve (symbolic links
+        // and all) to a file inside the unpack directory.
+        if let (Ok(real), Ok(root)) = (lib.canonicalize(), fmu.dir.path().canonicalize()) {
+            if !real.starts_with(&root) {
+                return Err(ImportError::BinaryOutsideArchive { path: path.to_path_buf(), binary: real });
+            }
+        }
         if !lib.is_file() {
             let cs = fmu.co_simulation();
             return Err(ImportError::MissingBinary {

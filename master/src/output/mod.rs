@@ -18,6 +18,27 @@ pub struct Column {
 }
 
 /// Matches `name` against a glob with `*` (any run) and `?` (one character).
+/// A system name from a file (`name` of an .ssd) made safe as one directory name under
+/// `out/`: characters other than ASCII letters, digits, `-`, `_` and `.` become `_`, and a
+/// result that is empty or made only of dots becomes `_` + the rest, so that content can
+/// never choose an absolute path, a drive, a separator or a parent directory.
+pub fn safe_dir_name(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .take(128)
+        .map(|c| if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') { c } else { '_' })
+        .collect();
+    if s.chars().all(|c| c == '.') {
+        s.insert(0, '_');
+    }
+    s
+}
+
+/// The default output directory of a run of the system named `name`: `out/<safe name>`.
+pub fn default_output_dir(name: &str) -> std::path::PathBuf {
+    Path::new("out").join(safe_dir_name(name))
+}
+
 pub fn glob_match(pattern: &str, name: &str) -> bool {
     let p: Vec<char> = pattern.chars().collect();
     let n: Vec<char> = name.chars().collect();
