@@ -109,6 +109,9 @@ fn main() {
     }
 }
 
+/// The largest results file a run may set out to write (estimated before the run).
+const MAX_RESULT_BYTES: f64 = 100e9;
+
 fn is_fmu(p: &Path) -> bool {
     p.extension().map(|e| e.eq_ignore_ascii_case("fmu")).unwrap_or(false)
 }
@@ -125,8 +128,17 @@ fn cmd_plot(dir: &Path) -> Result<()> {
 }
 
 fn cmd_info(path: &Path) -> Result<()> {
-    let fmu = Fmu::unpack(path)?;
-    let md = &fmu.description;
+    // The model description alone: `info` unpacks nothing and loads no code.
+    let md = &cosim::import::read_description(path)?;
+    let warnings = md.check();
+    let platform = fmi2::package::platform_folder();
+    let entries = cosim::import::unpack::entry_names(path)?;
+    let mut platforms: Vec<String> = entries
+        .iter()
+        .filter_map(|e| e.strip_prefix("binaries/")?.split_once('/').filter(|(_, f)| !f.is_empty()).map(|(p, _)| p.to_string()))
+        .collect();
+    platforms.sort();
+    platforms.dedup();
     println!("{}  (FMI {}, GUID {})", md.model_name, md.fmi_version, md.guid);
     if let Some(d) = &md.description {
         println!("  {d}");
@@ -170,7 +182,12 @@ fn cmd_info(path: &Path) -> Result<()> {
             v.description.clone().unwrap_or_default()
         );
     }
-    for w in &fmu.warnings {
+    println!(
+        "binaries: {}{}",
+        if platforms.is_empty() { "none".to_string() } else { platforms.join(", ") },
+        if platforms.iter().any(|p| p == platform) { String::new() } else { format!(" (none for this platform, {platform}: it cannot run here)") }
+    );
+    for w in &warnings {
         println!("warning: {w}");
     }
     Ok(())
@@ -216,6 +233,12 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         .step
         .or(settings.step)
         .ok_or_else(|| anyhow!("{}: no communication step; give --step or step=… in the master annotation", a.system.display()))?;
+    // The time settings are checked before any FMU is touched.
+    let n_steps = cosim::algorithm::step_count(start, stop, step, a.extrapolation.or(settings.extrapolation).unwrap_or(0))
+        .map_err(|e| anyhow!("{}: invalid run settings: {e}", a.system.display()))?;
+    if a.every == 0 {
+        bail!("--every must be at least 1 (record every N-th communication point)");
+    }
     let mut sys = LoadedSystem::load(file, &a.set, a.quiet, true)?;
     for w in &sys.warnings {
         eprintln!("warning: {w}");
@@ -328,11 +351,16 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         bail!("{} consistency check(s) failed (use --skip-checks to run anyway)", failed_checks.len());
     }
 
-    let span = stop - start;
-    let n_steps = {
-        let n = (span / step).round();
-        if (n * step - span).abs() <= 1e-9 * span.abs().max(step) { n as u64 } else { (span / step).ceil() as u64 }
-    };
+    // What the CSV would take, at about 24 bytes a cell: refuse what no disk holds.
+    let est_bytes = (n_steps / a.every + 2) as f64 * (columns.len() + 1) as f64 * 24.0;
+    if est_bytes > MAX_RESULT_BYTES {
+        bail!(
+            "the results would take about {:.0} GB ({} rows of {} columns); record fewer rows (--every) or columns (--vars), or use a larger --step",
+            est_bytes / 1e9,
+            n_steps / a.every + 1,
+            columns.len() + 1
+        );
+    }
     let csv_path = out_dir.join("results.csv");
     let mut rec = Recorder::create(&csv_path, columns, a.every, matches!(scheme, Scheme::Iterated { .. }), n_steps)
         .with_context(|| format!("cannot write {}", csv_path.display()))?;
@@ -412,7 +440,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
                 stats.steps,
                 step,
                 stats.wall_seconds,
-                span / stats.wall_seconds.max(1e-9),
+                (stop - start) / stats.wall_seconds.max(1e-9),
                 out_dir.display()
             );
             Ok(())

@@ -161,3 +161,215 @@ fn walk(root: &Path) -> Vec<PathBuf> {
     }
     out
 }
+
+/// Runs `cosim` with a deadline; None when it had to be killed (a hang).
+fn cosim_bounded(cwd: &Path, args: &[&str], env: &[(&str, &str)], secs: u64) -> Option<(Option<i32>, String)> {
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .current_dir(cwd)
+        .args(args)
+        .envs(env.iter().copied())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+            return Some((status.code(), err));
+        }
+        if t0.elapsed().as_secs() >= secs {
+            let _ = child.kill();
+            let _ = child.wait();
+            return None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// An oscillator FMU whose binary is replaced by `bytes`.
+fn fmu_with_binary(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
+    let lib = dir.join(format!("{name}.so"));
+    std::fs::write(&lib, bytes).unwrap();
+    use fmi2::Model;
+    let md = oscillator::fmu::OscillatorFmu::model_description().to_xml();
+    let out = dir.join(format!("{name}.fmu"));
+    fmi2::package::write_fmu(&out, &md, &lib, "oscillator", "<html></html>", &[]).unwrap();
+    out
+}
+
+/// Finding 3: a truncated FMU binary crashed `cosim` with SIGBUS inside dlopen (exit 135, no
+/// message, temp dir left behind).
+#[test]
+fn truncated_binary_is_an_error_not_sigbus() {
+    let dir = tempfile::tempdir().unwrap();
+    let full = std::fs::read(oscillator_library()).unwrap();
+    for (k, cut) in [full.len() / 3, full.len() / 2, full.len() - 100].into_iter().enumerate() {
+        let p = fmu_with_binary(dir.path(), &format!("cut{k}"), &full[..cut]);
+        let e = Fmu::load(&p).err().expect("a truncated binary must be refused");
+        assert!(e.to_string().contains("truncated"), "{e}");
+        let tmp = tempfile::tempdir().unwrap();
+        let (code, err) = cosim_bounded(dir.path(), &["check", p.to_str().unwrap()], &[("TMPDIR", tmp.path().to_str().unwrap())], 30).expect("hang");
+        assert_eq!(code, Some(1), "{err}");
+        assert!(err.contains("truncated"), "{err}");
+        assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0, "temp dir left behind");
+    }
+}
+
+/// Finding 8: a binary for another machine was reported as "No such file or directory".
+#[test]
+fn binary_for_another_machine_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = std::fs::read(oscillator_library()).unwrap();
+    let other: u16 = if std::env::consts::ARCH == "aarch64" { 62 } else { 183 };
+    bytes[18..20].copy_from_slice(&other.to_le_bytes());
+    let p = fmu_with_binary(dir.path(), "arm", &bytes);
+    let e = Fmu::load(&p).err().unwrap().to_string();
+    assert!(e.contains("built for") && e.contains("this machine is"), "{e}");
+    assert!(!e.contains("No such file"), "{e}");
+}
+
+fn ssd_with_binding(fmu: &str, source: &str) -> String {
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="binding"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon">
+<ssd:System name="sys"><ssd:Elements>
+<ssd:Component name="osc1" source="{fmu}" type="application/x-fmu-sharedlibrary">
+  <ssd:ParameterBindings><ssd:ParameterBinding source="{source}"/></ssd:ParameterBindings>
+</ssd:Component>
+</ssd:Elements></ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="0.1"/>
+</ssd:SystemStructureDescription>
+"#
+    )
+}
+
+/// Finding 7: a ParameterBinding `source="/dev/zero"` grew RSS to 7.7 GB in 12 s, and a FIFO
+/// source hung.
+#[test]
+fn parameter_source_device_or_fifo_is_refused_not_read() {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    let fifo = dir.path().join("fifo.ssv");
+    let have_fifo = Command::new("mkfifo").arg(&fifo).status().map(|s| s.success()).unwrap_or(false);
+    let mut sources = vec!["/dev/zero".to_string()];
+    if have_fifo {
+        sources.push(fifo.display().to_string());
+    }
+    for src in sources {
+        let ssd = dir.path().join("sys.ssd");
+        std::fs::write(&ssd, ssd_with_binding("oscillator.fmu", &src)).unwrap();
+        let (code, err) = cosim_bounded(dir.path(), &["check", "sys.ssd"], &[], 20).unwrap_or_else(|| panic!("{src}: hang"));
+        assert_eq!(code, Some(1), "{src}: {err}");
+        assert!(err.contains("not a regular file"), "{src}: {err}");
+    }
+    // The same limit on the system file itself.
+    let (code, err) = cosim_bounded(dir.path(), &["check", "/dev/zero"], &[], 20).expect("hang");
+    assert_eq!(code, Some(1), "{err}");
+}
+
+/// Finding 7: the 2 GiB unpack limit was per archive, so four components pointing at one FMU
+/// unpacked it four times. Now one FMU file is unpacked once per run, and the budget covers
+/// the run.
+#[test]
+fn unpack_budget_is_per_run_and_one_fmu_is_unpacked_once() {
+    use cosim::system::{LoadedSystem, SystemFile};
+    let dir = tempfile::tempdir().unwrap();
+    let comps = |srcs: &[&str]| -> String {
+        let elems: String = srcs
+            .iter()
+            .enumerate()
+            .map(|(i, s)| format!(r#"<ssd:Component name="osc{i}" source="{s}" type="application/x-fmu-sharedlibrary"/>"#))
+            .collect();
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="many"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription">
+<ssd:System name="sys"><ssd:Elements>{elems}</ssd:Elements></ssd:System>
+</ssd:SystemStructureDescription>"#
+        )
+    };
+    // one file, four components: one unpacked copy
+    let one = oscillator_fmu(dir.path(), "one.fmu", |s| s);
+    let ssd = dir.path().join("same.ssd");
+    std::fs::write(&ssd, comps(&["one.fmu"; 4])).unwrap();
+    let sys = LoadedSystem::load(SystemFile::load(&ssd).unwrap(), &[], true, false).unwrap();
+    assert!(sys.fmus.iter().all(|f| std::sync::Arc::ptr_eq(f, &sys.fmus[0])));
+    // four files: the run's budget runs out although each archive alone fits it
+    let size = std::fs::metadata(oscillator_library()).unwrap().len();
+    let names: Vec<String> = (0..4).map(|i| format!("c{i}.fmu")).collect();
+    for n in &names {
+        std::fs::copy(&one, dir.path().join(n)).unwrap();
+    }
+    let ssd = dir.path().join("four.ssd");
+    std::fs::write(&ssd, comps(&names.iter().map(String::as_str).collect::<Vec<_>>())).unwrap();
+    let mut file = SystemFile::load(&ssd).unwrap();
+    file.budget.max_total_bytes = 3 * size + size / 2;
+    let e = LoadedSystem::load(file, &[], true, false).err().expect("the run's budget must run out").to_string();
+    assert!(e.contains("c3.fmu") && e.contains("budget"), "{e}");
+}
+
+/// Finding 7: `cosim info` unpacked the whole archive (1.9 GB for a 2.2 MB bomb) though it needs
+/// only the model description. It now unpacks nothing: it works without a temp directory.
+#[test]
+fn info_reads_only_the_model_description() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    let missing_tmp = dir.path().join("no-such-tmp");
+    let (code, err) = cosim_bounded(dir.path(), &["info", p.to_str().unwrap()], &[("TMPDIR", missing_tmp.to_str().unwrap())], 20).expect("hang");
+    assert_eq!(code, Some(0), "{err}");
+}
+
+/// Finding 6: step counts and spans were not bounded: `--scheme iterated --step 1e-12` aborted
+/// allocating 4 TB, `--start -1e300 --stop 1e300` panicked (exit 101), `--stop inf` ran until
+/// the disk was full.
+#[test]
+fn unbounded_step_count_or_span_is_refused_up_front() {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    std::fs::write(dir.path().join("sys.ssd"), two_instance_ssd("bounded", "oscillator.fmu")).unwrap();
+    for args in [
+        &["--scheme", "iterated", "--step", "1e-12"][..],
+        &["--start", "-1e300", "--stop", "1e300", "--step", "0.01"],
+        &["--stop", "inf", "--step", "0.01"],
+        &["--stop", "NaN", "--step", "0.01"],
+        &["--step", "0.01", "--every", "0"],
+    ] {
+        let mut a = vec!["run", "sys.ssd", "--quiet", "--output", "o"];
+        a.extend_from_slice(args);
+        let (code, err) = cosim_bounded(dir.path(), &a, &[], 20).unwrap_or_else(|| panic!("{args:?}: hang"));
+        assert_eq!(code, Some(1), "{args:?}: {err}");
+        assert!(err.contains("invalid run settings") || err.contains("--every"), "{args:?}: {err}");
+        assert!(!dir.path().join("o").exists(), "{args:?}: wrote output for a refused run");
+    }
+}
+
+/// Finding 8: errors for FMUs inside an .ssp named a temporary path that is gone when the user
+/// reads the message, and a corrupt .ssp was told to "re-export the FMU".
+#[test]
+fn ssp_errors_name_the_archive_entry_and_not_a_temp_path() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let bad = oscillator_fmu(dir.path(), "bad.fmu", |s| s.replace("modelIdentifier=\"oscillator\"", "modelIdentifier=\"9bad\""));
+    let ssp = dir.path().join("sys.ssp");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&ssp).unwrap());
+    let opts = zip::write::SimpleFileOptions::default();
+    z.start_file("SystemStructure.ssd", opts).unwrap();
+    z.write_all(two_instance_ssd("ssp", "resources/bad.fmu").as_bytes()).unwrap();
+    z.start_file("resources/bad.fmu", opts).unwrap();
+    z.write_all(&std::fs::read(&bad).unwrap()).unwrap();
+    z.finish().unwrap();
+    let (code, err) = cosim_bounded(dir.path(), &["check", "sys.ssp"], &[], 20).expect("hang");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("sys.ssp!/resources/bad.fmu"), "{err}");
+    assert!(!err.contains("cosim-ssp"), "{err}");
+    let corrupt = dir.path().join("corrupt.ssp");
+    std::fs::write(&corrupt, b"PK\x03\x04 not a zip").unwrap();
+    let (code, err) = cosim_bounded(dir.path(), &["check", "corrupt.ssp"], &[], 20).expect("hang");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("corrupt.ssp") && !err.contains("FMU"), "{err}");
+}

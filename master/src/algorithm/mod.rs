@@ -229,6 +229,56 @@ pub struct RunConfig {
     pub step: f64,
 }
 
+/// The most communication steps one run may take. At the master's own cost (well under a
+/// microsecond a step) this is minutes of overhead alone; every real FMU costs far more, so a
+/// larger count is a mistake in the settings (a step of 1e-12 s, a stop of 1e300), not a run.
+pub const MAX_STEPS: u64 = 1_000_000_000;
+
+impl RunConfig {
+    /// Checks the time settings and returns the number of communication steps: the one count
+    /// that both the stepping and the recorder use. The last step is shortened to land on
+    /// `stop` unless the span is a whole number of steps (to 1e-9 relative).
+    pub fn validate(&self) -> Result<u64, String> {
+        step_count(self.start, self.stop, self.step, self.extrapolation)
+    }
+}
+
+/// See [`RunConfig::validate`].
+pub fn step_count(start: f64, stop: f64, step: f64, extrapolation: u32) -> Result<u64, String> {
+    if !start.is_finite() || !stop.is_finite() {
+        return Err(format!("start and stop times must be finite numbers, got start {start} and stop {stop}"));
+    }
+    if !(step > 0.0 && step.is_finite()) {
+        return Err(format!("the communication step must be a positive number, got {step}"));
+    }
+    if !(stop > start) {
+        return Err(format!("stop time {stop} must be after start time {start}"));
+    }
+    if extrapolation > 2 {
+        return Err(format!("extrapolation order {extrapolation} is not supported; use 0, 1 or 2"));
+    }
+    let span = stop - start;
+    if !span.is_finite() {
+        return Err(format!("the span from {start} to {stop} s is not a finite number of seconds"));
+    }
+    let ratio = span / step;
+    if !(ratio <= MAX_STEPS as f64) {
+        return Err(format!(
+            "{} s in steps of {} s is {ratio:.3e} steps, more than the limit of {MAX_STEPS}; use a larger --step or a shorter span",
+            readable(span),
+            readable(step)
+        ));
+    }
+    let n = ratio.round();
+    let n = if (n * step - span).abs() <= 1e-9 * span.abs().max(step) { n as u64 } else { ratio.ceil() as u64 };
+    Ok(n.max(1))
+}
+
+/// A number as a person reads it: plain in [1e-4, 1e7), in scientific notation otherwise.
+pub fn readable(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e7).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
+}
+
 /// Where and why a run stopped early.
 #[derive(Clone, Debug, thiserror::Error)]
 pub enum RunError {
@@ -746,21 +796,7 @@ fn run_inner(
     iterations: &mut Vec<u32>,
 ) -> Result<(), RunError> {
     let h = cfg.step;
-    if !(h > 0.0 && h.is_finite()) {
-        return Err(RunError::Config(format!("the communication step must be positive, got {h}")));
-    }
-    if !(cfg.stop > cfg.start) {
-        return Err(RunError::Config(format!(
-            "stop time {} must be after start time {}",
-            cfg.stop, cfg.start
-        )));
-    }
-    if cfg.extrapolation > 2 {
-        return Err(RunError::Config(format!(
-            "extrapolation order {} is not supported; use 0, 1 or 2",
-            cfg.extrapolation
-        )));
-    }
+    let n_steps = cfg.validate().map_err(RunError::Config)?;
     let caps: Vec<Capabilities> = timed.slaves.iter().map(|s| s.capabilities()).collect();
     if let Scheme::Iterated { .. } = cfg.scheme {
         for (i, c) in caps.iter().enumerate() {
@@ -830,16 +866,12 @@ fn run_inner(
     };
     call_observer(StepInfo { time: t0, step_index: 0, iterations: 0 }, timed, observer_time)?;
 
-    let span = cfg.stop - cfg.start;
-    let n_steps = {
-        let n = (span / h).round();
-        if (n * h - span).abs() <= 1e-9 * span.abs().max(h) { n as u64 } else { (span / h).ceil() as u64 }
-    };
     // buffers of the iterated scheme
     let ns = sources.len();
     let (mut nominal, mut guess, mut xs, mut hs) = (vec![0.0; ns], vec![0.0; ns], vec![0.0; ns], vec![0.0; ns]);
     if let Scheme::Iterated { .. } = cfg.scheme {
-        iterations.reserve(n_steps as usize);
+        // grows as needed beyond the first 2^20 steps (no up-front allocation of the limit)
+        iterations.reserve(n_steps.min(1 << 20) as usize);
     }
 
     for n in 0..n_steps {

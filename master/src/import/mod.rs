@@ -5,6 +5,7 @@
 
 #![allow(non_upper_case_globals)]
 
+pub mod elf;
 pub mod unpack;
 
 use crate::algorithm::{Capabilities, Slave, SlaveError};
@@ -19,7 +20,7 @@ use std::sync::{Arc, Mutex};
 pub enum ImportError {
     #[error("{}: {message}", path.display())]
     Io { path: PathBuf, message: String },
-    #[error("{}: not a valid zip archive ({message}); rebuild or re-export the FMU", path.display())]
+    #[error("{}: not a valid zip archive ({message}); the file is damaged or not an archive, rebuild or re-export it", path.display())]
     CorruptArchive { path: PathBuf, message: String },
     #[error("{}: unsafe archive entry '{entry}': {message}; the archive was rejected, re-export it without such entries", path.display())]
     UnsafeEntry { path: PathBuf, entry: String, message: String },
@@ -45,6 +46,20 @@ pub enum ImportError {
     MissingFunction { path: PathBuf, function: String },
     #[error("{}: {message}", path.display())]
     Instantiate { path: PathBuf, message: String },
+}
+
+impl ImportError {
+    /// The same error, naming `p` as the file.
+    pub fn shown_as(mut self, p: &Path) -> ImportError {
+        use ImportError::*;
+        match &mut self {
+            Io { path, .. } | CorruptArchive { path, .. } | UnsafeEntry { path, .. } | AbsurdArchive { path, .. } | MissingDescription { path }
+            | BadDescription { path, .. } | WrongVersion { path, .. } | NoCoSimulation { path } | BadIdentifier { path, .. }
+            | BinaryOutsideArchive { path, .. } | MissingBinary { path, .. } | Load { path, .. } | MissingFunction { path, .. }
+            | Instantiate { path, .. } => *path = p.to_path_buf(),
+        }
+        self
+    }
 }
 
 /// Per-instance logging context handed to the FMU as `componentEnvironment`.
@@ -326,6 +341,17 @@ impl Fmu {
 
     /// Unpacks and checks the archive (description, binary present) without loading code.
     pub fn unpack(path: &Path) -> Result<Fmu, ImportError> {
+        Fmu::unpack_as(path, path, &mut unpack::Limits::default())
+    }
+
+    /// As [`Fmu::unpack`], taking what it unpacks out of a run's `budget`, and naming the FMU
+    /// `shown_as` in every message (an FMU inside an .ssp is named by the archive and entry,
+    /// not by a temporary path that is gone when the user reads the message).
+    pub fn unpack_as(path: &Path, shown_as: &Path, budget: &mut unpack::Limits) -> Result<Fmu, ImportError> {
+        Fmu::unpack_inner(path, shown_as, budget).map_err(|e| e.shown_as(shown_as))
+    }
+
+    fn unpack_inner(path: &Path, shown_as: &Path, budget: &mut unpack::Limits) -> Result<Fmu, ImportError> {
         if !path.exists() {
             return Err(ImportError::Io {
                 path: path.to_path_buf(),
@@ -334,12 +360,15 @@ impl Fmu {
         }
         let dir = tempdir::TempDir::new("cosim-fmu")
             .map_err(|e| ImportError::Io { path: std::env::temp_dir(), message: format!("cannot create a temporary directory: {e}") })?;
-        unpack::unpack(path, dir.path(), unpack::Limits::default())?;
+        unpack::unpack(path, dir.path(), budget)?;
         let md_path = dir.path().join("modelDescription.xml");
+        if !md_path.is_file() {
+            return Err(ImportError::MissingDescription { path: path.to_path_buf() });
+        }
         let bytes = std::fs::read(&md_path).map_err(|_| ImportError::MissingDescription { path: path.to_path_buf() })?;
         let md = parse_description(path, &bytes)?;
         let warnings = md.check();
-        let fmu = Fmu { path: path.to_path_buf(), description: md, dir, api: None, warnings };
+        let fmu = Fmu { path: shown_as.to_path_buf(), description: md, dir, api: None, warnings };
         let lib = fmu.binary_path();
         // Defence in depth behind the identifier check: the binary must resolve (symbolic links
         // and all) to a file inside the unpack directory.
@@ -377,7 +406,10 @@ impl Fmu {
     /// Loads the shared library and resolves every function.
     pub fn load_binary(&mut self) -> Result<(), ImportError> {
         if self.api.is_none() {
-            let api = Api::load(&self.binary_path(), &self.path)?;
+            let lib = self.binary_path();
+            #[cfg(target_os = "linux")]
+            elf::check(&lib).map_err(|message| ImportError::Load { path: self.path.clone(), message })?;
+            let api = Api::load(&lib, &self.path)?;
             // SAFETY: fmi2GetVersion takes no arguments and returns a static string.
             let v = unsafe { (api.get_version)() };
             let v = if v.is_null() { String::new() } else { unsafe { CStr::from_ptr(v) }.to_string_lossy().into_owned() };

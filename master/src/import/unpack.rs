@@ -4,11 +4,63 @@ use super::ImportError;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
-/// Limits that make an archive "absurd".
+/// Limits that make an archive "absurd". One `Limits` is a budget: [`unpack`] takes what it
+/// writes out of it, so a run that passes the same `Limits` to every archive it unpacks (the
+/// .ssp and each FMU) is bounded as a whole, not per archive.
 #[derive(Clone, Copy, Debug)]
 pub struct Limits {
     pub max_entries: usize,
     pub max_total_bytes: u64,
+}
+
+/// The largest text file (system file, parameter values, model description) read whole.
+pub const MAX_TEXT_BYTES: u64 = 64 << 20;
+
+/// Reads a text file of at most `max_bytes`, and only if it is a regular file: a FIFO, a device
+/// (`/dev/zero`) or a directory is refused instead of hanging or filling memory.
+pub fn read_text_file(path: &Path, max_bytes: u64) -> std::io::Result<String> {
+    let mut opts = std::fs::OpenOptions::new();
+    opts.read(true);
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        // O_NONBLOCK: opening a FIFO with no writer returns at once instead of blocking.
+        opts.custom_flags(0o4000);
+    }
+    let f = opts.open(path)?;
+    let md = f.metadata()?;
+    if !md.is_file() {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a device, FIFO or directory is not read)"));
+    }
+    if md.len() > max_bytes {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, format!("{} bytes, larger than the limit of {max_bytes}", md.len())));
+    }
+    let mut buf = Vec::with_capacity(md.len() as usize);
+    f.take(max_bytes + 1).read_to_end(&mut buf)?;
+    if buf.len() as u64 > max_bytes {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, format!("larger than the limit of {max_bytes} bytes")));
+    }
+    String::from_utf8(buf).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8 ({e})")))
+}
+
+/// Opens an archive for reading, refusing anything but a regular file.
+fn open_archive(archive: &Path) -> Result<std::fs::File, ImportError> {
+    let file = std::fs::File::open(archive).map_err(|e| ImportError::Io {
+        path: archive.to_path_buf(),
+        message: format!("cannot open the archive: {e}"),
+    })?;
+    match file.metadata() {
+        Ok(m) if m.is_file() => Ok(file),
+        Ok(_) => Err(ImportError::Io { path: archive.to_path_buf(), message: "not a regular file; an archive must be a .fmu or .ssp file".into() }),
+        Err(e) => Err(ImportError::Io { path: archive.to_path_buf(), message: format!("cannot open the archive: {e}") }),
+    }
+}
+
+/// The names of the entries of an archive, from its central directory (nothing is unpacked).
+pub fn entry_names(archive: &Path) -> Result<Vec<String>, ImportError> {
+    let zip = zip::ZipArchive::new(open_archive(archive)?)
+        .map_err(|e| ImportError::CorruptArchive { path: archive.to_path_buf(), message: e.to_string() })?;
+    Ok(zip.file_names().map(str::to_string).collect())
 }
 
 impl Default for Limits {
@@ -22,11 +74,8 @@ impl Default for Limits {
 /// symbolic links, and archives with more entries or more unpacked bytes than `limits` allow
 /// (the byte limit is enforced on the bytes actually written, not on the sizes the archive
 /// declares).
-pub fn unpack(archive: &Path, dest: &Path, limits: Limits) -> Result<(), ImportError> {
-    let file = std::fs::File::open(archive).map_err(|e| ImportError::Io {
-        path: archive.to_path_buf(),
-        message: format!("cannot open the archive: {e}"),
-    })?;
+pub fn unpack(archive: &Path, dest: &Path, limits: &mut Limits) -> Result<(), ImportError> {
+    let file = open_archive(archive)?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| ImportError::CorruptArchive {
         path: archive.to_path_buf(),
         message: e.to_string(),
@@ -34,9 +83,10 @@ pub fn unpack(archive: &Path, dest: &Path, limits: Limits) -> Result<(), ImportE
     if zip.len() > limits.max_entries {
         return Err(ImportError::AbsurdArchive {
             path: archive.to_path_buf(),
-            message: format!("{} entries (limit {})", zip.len(), limits.max_entries),
+            message: format!("{} entries (limit {} for the whole run)", zip.len(), limits.max_entries),
         });
     }
+    limits.max_entries -= zip.len();
     let mut total: u64 = 0;
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).map_err(|e| ImportError::CorruptArchive {
@@ -76,10 +126,11 @@ pub fn unpack(archive: &Path, dest: &Path, limits: Limits) -> Result<(), ImportE
         if total > limits.max_total_bytes {
             return Err(ImportError::AbsurdArchive {
                 path: archive.to_path_buf(),
-                message: format!("it unpacks to more than {} bytes", limits.max_total_bytes),
+                message: format!("it unpacks to more than the {} bytes left of the run's unpack budget", limits.max_total_bytes),
             });
         }
     }
+    limits.max_total_bytes -= total;
     Ok(())
 }
 
@@ -106,8 +157,7 @@ fn safe_relative_path(name: &str) -> Option<PathBuf> {
 
 /// Reads one file of an archive without unpacking the rest (size-limited).
 pub fn read_entry(archive: &Path, entry_name: &str, max_bytes: u64) -> Result<Option<Vec<u8>>, ImportError> {
-    let file = std::fs::File::open(archive)
-        .map_err(|e| ImportError::Io { path: archive.to_path_buf(), message: format!("cannot open the archive: {e}") })?;
+    let file = open_archive(archive)?;
     let mut zip = zip::ZipArchive::new(file)
         .map_err(|e| ImportError::CorruptArchive { path: archive.to_path_buf(), message: e.to_string() })?;
     let mut entry = match zip.by_name(entry_name) {

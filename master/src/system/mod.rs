@@ -75,6 +75,8 @@ pub struct ComponentDef {
     pub source: String,
     /// The FMU path resolved against the system file's directory.
     pub path: PathBuf,
+    /// How messages name the FMU: `path`, or `archive.ssp!/entry` for an FMU inside an .ssp.
+    pub shown: PathBuf,
     pub connectors: Vec<ConnectorDef>,
     pub parameters: Vec<ParameterValue>,
 }
@@ -140,6 +142,9 @@ pub struct SystemFile {
     pub settings: MasterSettings,
     /// Unpack directory of an .ssp (kept alive while the system is used).
     pub _unpacked: Option<import::tempdir::TempDir>,
+    /// What is left of the run's unpack budget after the .ssp itself was unpacked; the FMUs
+    /// take theirs from it, so the run as a whole unpacks at most `Limits::default()`.
+    pub budget: import::unpack::Limits,
 }
 
 fn parse_f64(file: &Path, what: &str, s: &str) -> Result<f64, SystemError> {
@@ -194,7 +199,7 @@ fn read_bindings(file: &Path, base: &Path, el: &Element) -> Result<Vec<Parameter
             let prefix = b.get("prefix").unwrap_or("").to_string();
             let mut vals = if let Some(src) = b.get("source") {
                 let p = base.join(src);
-                let text = std::fs::read_to_string(&p).map_err(|e| {
+                let text = import::unpack::read_text_file(&p, import::unpack::MAX_TEXT_BYTES).map_err(|e| {
                     file_err(file, format!("parameter binding source '{src}' cannot be read ({e}); the path is relative to the system file"))
                 })?;
                 let root = Element::parse(&text).map_err(|e| file_err(&p, format!("not valid XML: {e}")))?;
@@ -241,17 +246,29 @@ impl SystemFile {
         if is_ssp {
             let dir = import::tempdir::TempDir::new("cosim-ssp")
                 .map_err(|e| file_err(path, format!("cannot create a temporary directory: {e}")))?;
-            import::unpack::unpack(path, dir.path(), import::unpack::Limits::default())?;
+            let mut budget = import::unpack::Limits::default();
+            import::unpack::unpack(path, dir.path(), &mut budget)?;
             let ssd = dir.path().join("SystemStructure.ssd");
             if !ssd.is_file() {
                 return Err(file_err(path, "the .ssp archive has no SystemStructure.ssd at its root"));
             }
-            let text = std::fs::read_to_string(&ssd).map_err(|e| file_err(path, e.to_string()))?;
+            let text = import::unpack::read_text_file(&ssd, import::unpack::MAX_TEXT_BYTES)
+                .map_err(|e| file_err(path, format!("SystemStructure.ssd cannot be read: {e}")))?;
             let mut sys = Self::parse(path, dir.path(), &text)?;
+            // Name FMUs inside the archive by the archive and entry, not by the temporary path.
+            if let Ok(root) = dir.path().canonicalize() {
+                for c in sys.components.iter_mut() {
+                    if let Ok(rel) = c.path.canonicalize().as_deref().unwrap_or(&c.path).strip_prefix(&root) {
+                        c.shown = PathBuf::from(format!("{}!/{}", path.display(), rel.display()));
+                    }
+                }
+            }
             sys._unpacked = Some(dir);
+            sys.budget = budget;
             Ok(sys)
         } else {
-            let text = std::fs::read_to_string(path).map_err(|e| file_err(path, format!("cannot read the system file: {e}")))?;
+            let text = import::unpack::read_text_file(path, import::unpack::MAX_TEXT_BYTES)
+                .map_err(|e| file_err(path, format!("cannot read the system file: {e}")))?;
             let base = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
             Self::parse(path, &base, &text)
         }
@@ -301,7 +318,7 @@ impl SystemFile {
                 if components.iter().any(|x: &ComponentDef| x.name == name) {
                     return Err(file_err(file, format!("two components are named '{name}'; names must be unique")));
                 }
-                components.push(ComponentDef { name, source, path, connectors, parameters });
+                components.push(ComponentDef { name, source, shown: path.clone(), path, connectors, parameters });
             }
         }
         if components.is_empty() {
@@ -354,7 +371,7 @@ impl SystemFile {
             }
         }
         let name = root.get("name").unwrap_or("system").to_string();
-        Ok(SystemFile { path: file.to_path_buf(), name, components, connections, start_time, stop_time, settings, _unpacked: None })
+        Ok(SystemFile { path: file.to_path_buf(), name, components, connections, start_time, stop_time, settings, _unpacked: None, budget: import::unpack::Limits::default() })
     }
 }
 
@@ -427,7 +444,8 @@ pub fn parse_cli_value(ty: VarType, s: &str) -> Option<Value> {
 /// A system with its FMUs loaded and instantiated, all names resolved and checked.
 pub struct LoadedSystem {
     pub file: SystemFile,
-    pub fmus: Vec<Fmu>,
+    /// One per component; components with the same FMU file share one unpacked copy.
+    pub fmus: Vec<std::sync::Arc<Fmu>>,
     pub instances: Vec<Instance>,
     pub links: Vec<Link>,
     pub parameter_links: Vec<Link>,
@@ -450,15 +468,27 @@ impl LoadedSystem {
     /// `overrides` ("instance.variable=value"), resolves and checks every connection.
     /// Instantiation is skipped when `instantiate` is false (`cosim check`).
     pub fn load(file: SystemFile, overrides: &[String], quiet: bool, instantiate: bool) -> Result<LoadedSystem, SystemError> {
-        let mut fmus = Vec::new();
+        let mut fmus: Vec<std::sync::Arc<Fmu>> = Vec::new();
+        let mut budget = file.budget;
+        let mut seen: Vec<(PathBuf, std::sync::Arc<Fmu>)> = Vec::new();
         for c in &file.components {
-            let fmu = if instantiate { Fmu::load(&c.path)? } else { Fmu::unpack(&c.path)? };
+            let key = c.path.canonicalize().unwrap_or_else(|_| c.path.clone());
+            if let Some((_, f)) = seen.iter().find(|(k, _)| *k == key) {
+                fmus.push(f.clone());
+                continue;
+            }
+            let mut fmu = Fmu::unpack_as(&c.path, &c.shown, &mut budget)?;
+            if instantiate {
+                fmu.load_binary()?;
+            }
+            let fmu = std::sync::Arc::new(fmu);
+            seen.push((key, fmu.clone()));
             fmus.push(fmu);
         }
         let mut warnings = Vec::new();
         for (c, f) in file.components.iter().zip(&fmus) {
             for w in &f.warnings {
-                warnings.push(format!("{} ({}): {w}", c.name, c.path.display()));
+                warnings.push(format!("{} ({}): {w}", c.name, c.shown.display()));
             }
         }
         let sys_path = file.path.clone();
@@ -471,8 +501,8 @@ impl LoadedSystem {
             let v = fmus[i].description.variable(var).ok_or_else(|| {
                 check(format!(
                     "{role}: the FMU of '{inst}' ({}) has no variable '{var}'; run `cosim info {}` for its variables",
-                    file.components[i].path.display(),
-                    file.components[i].path.display()
+                    file.components[i].shown.display(),
+                    file.components[i].shown.display()
                 ))
             })?;
             Ok(ResolvedVar { slave: i, var: v.clone() })
@@ -482,7 +512,7 @@ impl LoadedSystem {
         for (i, c) in file.components.iter().enumerate() {
             for k in &c.connectors {
                 let v = fmus[i].description.variable(&k.name).ok_or_else(|| {
-                    check(format!("connector '{}.{}' does not exist in the FMU {}; fix the connector name", c.name, k.name, c.path.display()))
+                    check(format!("connector '{}.{}' does not exist in the FMU {}; fix the connector name", c.name, k.name, c.shown.display()))
                 })?;
                 if let Some(t) = k.ty {
                     if t != var_type(v) {
