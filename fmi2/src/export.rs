@@ -294,19 +294,56 @@ pub unsafe fn guard<M: Model>(c: fmi2Component, func: &str, f: impl FnOnce(&mut 
     // (Box<Instance<M>>::into_raw) and has not been freed (the host must not use it after
     // fmi2FreeInstance, FMI 2.0 section 2.1.5).
     let inst = unsafe { &mut *(c as *mut Instance<M>) };
-    match catch_unwind(AssertUnwindSafe(|| f(inst))) {
+    match barrier(|| f(inst)) {
         Ok(s) => s,
-        Err(payload) => {
-            let msg = panic_message(&payload);
+        Err(msg) => {
             // The instance may be inconsistent after a panic: report it and refuse further steps.
             let inst = unsafe { &mut *(c as *mut Instance<M>) };
-            let _ = catch_unwind(AssertUnwindSafe(|| {
+            let _ = barrier(|| {
                 inst.log(fmi2Fatal, "logStatusFatal", &format!("{}: internal error (panic): {}", func, msg));
                 inst.snap.state = State::Error;
-            }));
+            });
             fmi2Fatal
         }
     }
+}
+
+thread_local! {
+    /// Depth of [`barrier`] calls on this thread, and where the last panic inside one happened.
+    static IN_BARRIER: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+    static PANIC_AT: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f`; a panic inside it is caught and returned as one line, "message (at file:line)".
+///
+/// The default panic hook would also print "thread panicked at …" and, with RUST_BACKTRACE, a
+/// backtrace to the host's stderr, once per panic and outside the host's logger. The hook
+/// installed here (once, chained to the previous one) stays silent for panics inside a barrier
+/// and only records their location; every other panic goes to the previous hook unchanged, so a
+/// test harness or a Rust host that links this crate keeps its own reporting.
+pub fn barrier<R>(f: impl FnOnce() -> R) -> Result<R, String> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if IN_BARRIER.with(|d| d.get()) > 0 {
+                let at = info.location().map(|l| format!("{}:{}", l.file(), l.line()));
+                PANIC_AT.with(|p| *p.borrow_mut() = at);
+            } else {
+                previous(info)
+            }
+        }));
+    });
+    IN_BARRIER.with(|d| d.set(d.get() + 1));
+    let r = catch_unwind(AssertUnwindSafe(f));
+    IN_BARRIER.with(|d| d.set(d.get() - 1));
+    r.map_err(|payload| {
+        let msg = panic_message(&payload);
+        match PANIC_AT.with(|p| p.borrow_mut().take()) {
+            Some(at) => format!("{msg} (at {at})"),
+            None => msg,
+        }
+    })
 }
 
 fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
@@ -380,7 +417,7 @@ pub unsafe fn instantiate<M: Model>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
-    let r = catch_unwind(AssertUnwindSafe(|| {
+    let r = barrier(|| {
         if functions.is_null() {
             return std::ptr::null_mut();
         }
@@ -430,7 +467,7 @@ pub unsafe fn instantiate<M: Model>(
         });
         inst.log(fmi2OK, "logEvents", "fmi2Instantiate: instance created");
         Box::into_raw(inst) as fmi2Component
-    }));
+    });
     r.unwrap_or(std::ptr::null_mut())
 }
 
@@ -442,7 +479,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     if c.is_null() {
         return;
     }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    let _ = barrier(|| {
         // SAFETY: created by Box::into_raw in `instantiate::<M>`; the host frees it once.
         let inst = unsafe { Box::from_raw(c as *mut Instance<M>) };
         for p in &inst.states {
@@ -451,7 +488,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
             drop(unsafe { Box::from_raw(*p as *mut Snapshot<M>) });
         }
         drop(inst);
-    }));
+    });
 }
 
 /// # Safety
