@@ -373,3 +373,79 @@ fn ssp_errors_name_the_archive_entry_and_not_a_temp_path() {
     assert_eq!(code, Some(1), "{err}");
     assert!(err.contains("corrupt.ssp") && !err.contains("FMU"), "{err}");
 }
+
+/// Finding 8: wrong or missing SSD namespaces and unprefixed elements were accepted silently.
+#[test]
+fn ssd_with_wrong_or_missing_namespace_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    let good = two_instance_ssd("ns", "oscillator.fmu");
+    let cases = [
+        // no namespace at all, unprefixed elements
+        good.replace("ssd:", "").replace("xmlns:", "xmlns-not:"),
+        // a wrong namespace URI
+        good.replace("http://ssp-standard.org/SSP1/SystemStructureDescription", "http://example.com/not-ssp"),
+        // a prefix nobody declares
+        good.replace("<ssd:System ", "<xyz:System ").replace("</ssd:System>", "</xyz:System>"),
+        // the SSD element in the SSC namespace
+        good.replace("xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\"", "xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureCommon\""),
+    ];
+    for (i, text) in cases.iter().enumerate() {
+        let ssd = dir.path().join(format!("ns{i}.ssd"));
+        std::fs::write(&ssd, text).unwrap();
+        let (code, err) = cosim_bounded(dir.path(), &["check", ssd.to_str().unwrap()], &[], 20).expect("hang");
+        assert_eq!(code, Some(1), "case {i}: {err}");
+        assert!(err.contains("namespace") || err.contains("prefix"), "case {i}: {err}");
+    }
+    // a default namespace (xmlns="...") with unprefixed elements is valid XML namespaces usage
+    let default_ns = good.replace("ssd:", "").replace("xmlns:ssd=", "xmlns=");
+    std::fs::write(dir.path().join("default.ssd"), default_ns).unwrap();
+    let (code, err) = cosim_bounded(dir.path(), &["check", "default.ssd"], &[], 20).expect("hang");
+    assert_eq!(code, Some(0), "{err}");
+}
+
+/// Finding 8: a connector `kind="input"` on an FMU output was accepted silently.
+#[test]
+fn connector_kind_contradicting_causality_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    let with_connector = |kind: &str| {
+        two_instance_ssd("kind", "oscillator.fmu").replace(
+            r#"type="application/x-fmu-sharedlibrary"/>"#,
+            &format!(r#"type="application/x-fmu-sharedlibrary"><ssd:Connectors><ssd:Connector name="v" kind="{kind}"/></ssd:Connectors></ssd:Component>"#),
+        )
+    };
+    for (kind, ok) in [("input", false), ("parameter", false), ("sideways", false), ("output", true), ("unspecified", true)] {
+        std::fs::write(dir.path().join("k.ssd"), with_connector(kind)).unwrap();
+        let (code, err) = cosim_bounded(dir.path(), &["check", "k.ssd"], &[], 20).expect("hang");
+        assert_eq!(code == Some(0), ok, "kind {kind}: {err}");
+        if !ok {
+            assert!(err.contains("osc1.v") && err.contains("kind"), "kind {kind}: {err}");
+        }
+    }
+}
+
+/// Finding 4 and 7 at the front door: an .ssd with 300k nested annotation levels aborted with
+/// SIGABRT (stack overflow), and 200k attributes took minutes. Both are now one clear error.
+#[test]
+fn deep_or_wide_xml_in_a_system_file_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    let good = two_instance_ssd("xml", "oscillator.fmu");
+    let deep = good.replace(
+        "</ssd:SystemStructureDescription>",
+        &format!(
+            r#"<ssd:Annotations><ssc:Annotation type="x">{}{}</ssc:Annotation></ssd:Annotations></ssd:SystemStructureDescription>"#,
+            "<a>".repeat(300_000),
+            "</a>".repeat(300_000)
+        ),
+    );
+    let attrs: String = (0..200_000).map(|i| format!(" a{i}=\"1\"")).collect();
+    let wide = good.replace("<ssd:System name=\"sys\">", &format!("<ssd:System name=\"sys\"{attrs}>"));
+    for (what, text) in [("deep", deep), ("wide", wide)] {
+        std::fs::write(dir.path().join("x.ssd"), text).unwrap();
+        let (code, err) = cosim_bounded(dir.path(), &["check", "x.ssd"], &[], 20).unwrap_or_else(|| panic!("{what}: hang"));
+        assert_eq!(code, Some(1), "{what}: {err}");
+        assert!(err.contains("not valid XML") && err.lines().count() == 1, "{what}: {err}");
+    }
+}

@@ -203,6 +203,7 @@ fn read_bindings(file: &Path, base: &Path, el: &Element) -> Result<Vec<Parameter
                     file_err(file, format!("parameter binding source '{src}' cannot be read ({e}); the path is relative to the system file"))
                 })?;
                 let root = Element::parse(&text).map_err(|e| file_err(&p, format!("not valid XML: {e}")))?;
+                check_namespaces(&root).map_err(|m| file_err(&p, m))?;
                 read_parameter_set(&p, &root)?
             } else if let Some(pv) = b.first("ParameterValues") {
                 match pv.first("ParameterSet") {
@@ -223,6 +224,75 @@ fn read_bindings(file: &Path, base: &Path, el: &Element) -> Result<Vec<Parameter
         }
     }
     Ok(out)
+}
+
+pub const NS_SSM: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping";
+pub const NS_SSB: &str = "http://ssp-standard.org/SSP1/SystemStructureSignalDictionary";
+
+/// Checks that every element of the SSD structure is in the namespace SSP 1.0 gives it, with
+/// prefixes resolved through the `xmlns` declarations in scope: the SSD elements in ssd, the
+/// common ones (`Annotation`, the connector types) in ssc, inline parameter values in ssv.
+/// The content of an `ssc:Annotation` belongs to whoever wrote it and is not checked.
+/// A file with no namespaces, a wrong namespace URI or an undeclared prefix is refused, so
+/// that what `cosim` accepts is what an SSP tool reads the same way.
+fn check_namespaces(root: &Element) -> Result<(), String> {
+    let resolve = |scope: &[(String, String)], name: &str| -> Result<Option<String>, String> {
+        let prefix = name.rsplit_once(':').map(|(p, _)| p).unwrap_or("");
+        match scope.iter().rev().find(|(p, _)| p == prefix) {
+            Some((_, uri)) if !uri.is_empty() => Ok(Some(uri.clone())),
+            _ if prefix.is_empty() => Ok(None),
+            _ => Err(format!("element <{name}> uses the prefix '{prefix}', which no xmlns:{prefix} declares")),
+        }
+    };
+    let expected = |parent_local: &str, local: &str| -> &'static [&'static str] {
+        match local {
+            "Annotation" => &[NS_SSC],
+            "Real" | "Integer" | "Boolean" | "String" | "Enumeration" | "Binary" => {
+                if parent_local == "Parameter" { &[NS_SSV] } else { &[NS_SSC] }
+            }
+            "ParameterSet" | "Parameters" | "Parameter" => &[NS_SSV],
+            "ParameterMapping" => &[NS_SSM, NS_SSD],
+            "SignalDictionary" | "DictionaryEntry" => &[NS_SSB, NS_SSD],
+            "Unit" | "BaseUnit" | "Units" | "Enumerations" | "Item" => &[NS_SSC, NS_SSD],
+            _ => &[NS_SSD],
+        }
+    };
+    // (element, namespace declarations in scope, parent's local name)
+    let mut stack: Vec<(&Element, Vec<(String, String)>, &str)> = vec![(root, Vec::new(), "")];
+    while let Some((el, mut scope, parent)) = stack.pop() {
+        for (k, v) in &el.attrs {
+            if k == "xmlns" {
+                scope.push((String::new(), v.clone()));
+            } else if let Some(p) = k.strip_prefix("xmlns:") {
+                scope.push((p.to_string(), v.clone()));
+            }
+        }
+        let local = el.local_name();
+        let ns = resolve(&scope, &el.name)?;
+        let want = expected(parent, local);
+        match ns {
+            Some(uri) if want.contains(&uri.as_str()) => {}
+            Some(uri) => {
+                return Err(format!(
+                    "element <{}> is in the namespace '{uri}', but SSP 1.0 puts <{local}> in '{}'; fix the xmlns declaration",
+                    el.name, want[0]
+                ))
+            }
+            None => {
+                return Err(format!(
+                    "element <{}> has no namespace; SSP 1.0 puts <{local}> in '{}' (declare it, e.g. xmlns:ssd=\"{NS_SSD}\", and prefix the element)",
+                    el.name, want[0]
+                ))
+            }
+        }
+        if local == "Annotation" {
+            continue;
+        }
+        for c in el.children.iter().rev() {
+            stack.push((c, scope.clone(), local));
+        }
+    }
+    Ok(())
 }
 
 fn parse_type(el: &Element) -> (Option<VarType>, Option<String>) {
@@ -280,6 +350,7 @@ impl SystemFile {
         if root.local_name() != "SystemStructureDescription" {
             return Err(file_err(file, format!("the root element is <{}>, expected <ssd:SystemStructureDescription>", root.name)));
         }
+        check_namespaces(&root).map_err(|m| file_err(file, m))?;
         let version = root.get("version").unwrap_or("");
         if !version.starts_with("1.") {
             return Err(file_err(file, format!("SSD version '{version}' is not supported; write version=\"1.0\" (SSP 1.0)")));
@@ -514,6 +585,25 @@ impl LoadedSystem {
                 let v = fmus[i].description.variable(&k.name).ok_or_else(|| {
                     check(format!("connector '{}.{}' does not exist in the FMU {}; fix the connector name", c.name, k.name, c.shown.display()))
                 })?;
+                let fits = match k.kind.as_str() {
+                    "input" => v.causality == Causality::Input,
+                    "output" => v.causality == Causality::Output,
+                    "parameter" => v.causality == Causality::Parameter,
+                    "calculatedParameter" => v.causality == Causality::CalculatedParameter,
+                    "inout" | "unspecified" => true,
+                    other => {
+                        return Err(check(format!(
+                            "connector '{}.{}' has kind '{other}', which SSP 1.0 does not define; use input, output, inout, parameter, calculatedParameter or unspecified",
+                            c.name, k.name
+                        )))
+                    }
+                };
+                if !fits {
+                    return Err(check(format!(
+                        "connector '{}.{}' is declared kind=\"{}\" but the FMU variable has causality {}; fix the connector's kind",
+                        c.name, k.name, k.kind, v.causality
+                    )));
+                }
                 if let Some(t) = k.ty {
                     if t != var_type(v) {
                         return Err(check(format!(
