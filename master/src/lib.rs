@@ -4,8 +4,10 @@
 //! - [`system`]: SSP 1.0 system files (`.ssd`, `.ssv`, `.ssp`), connections, parameter links.
 //! - [`algorithm`]: coupling schemes over an abstract [`algorithm::Slave`].
 //! - [`output`]: CSV results, the JSON run record, plots.
+//! - [`sandbox`]: Landlock and seccomp confinement of the process that runs FMU code.
 
 pub mod algorithm;
 pub mod import;
 pub mod output;
+pub mod sandbox;
 pub mod system;
