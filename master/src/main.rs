@@ -96,6 +96,13 @@ enum Command {
 }
 
 fn main() {
+    // Like every Unix command-line tool: a closed pipe (`cosim info x.fmu | head`) ends the
+    // program quietly instead of making println! panic.
+    #[cfg(target_os = "linux")]
+    // SAFETY: resetting a signal disposition to its default, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let r = match cli.command {
         Command::Run(a) => cmd_run(a),

@@ -449,3 +449,22 @@ fn deep_or_wide_xml_in_a_system_file_is_a_clear_error() {
         assert!(err.contains("not valid XML") && err.lines().count() == 1, "{what}: {err}");
     }
 }
+
+/// Found while testing: `cosim info x.fmu | head -3` panicked with "failed printing to stdout:
+/// Broken pipe" and a backtrace. A closed pipe now ends the command quietly, as in other tools.
+#[test]
+fn closed_stdout_pipe_is_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["info", p.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before cosim writes
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(out.status.code(), Some(101), "{err}");
+}
