@@ -16,8 +16,14 @@
 //! with F_n+1).
 
 mod accel;
+mod gauss_seidel;
+mod iterated;
+mod jacobi;
 
 pub use accel::{Aitken, IqnIls};
+pub use gauss_seidel::GaussSeidel;
+pub use iterated::Iterated;
+pub use jacobi::Jacobi;
 
 use serde::Serialize;
 use std::time::{Duration, Instant};
@@ -206,15 +212,142 @@ pub enum Scheme {
 impl Scheme {
     /// Short name for reports.
     pub fn label(&self) -> String {
+        self.algorithm().label()
+    }
+
+    /// The [`Algorithm`] that implements this scheme.
+    pub fn algorithm(&self) -> Box<dyn Algorithm> {
         match self {
-            Scheme::Jacobi => "jacobi".into(),
-            Scheme::GaussSeidel { .. } => "gauss-seidel".into(),
-            Scheme::Iterated { acceleration, .. } => match acceleration {
-                Acceleration::None => "iterated".into(),
-                Acceleration::Aitken => "iterated-aitken".into(),
-                Acceleration::IqnIls => "iterated-iqn-ils".into(),
-            },
+            Scheme::Jacobi => Box::new(Jacobi::default()),
+            Scheme::GaussSeidel { order } => Box::new(GaussSeidel::new(order.clone())),
+            Scheme::Iterated { rel_tol, max_iter, acceleration } => Box::new(Iterated::new(*rel_tol, *max_iter, *acceleration)),
         }
+    }
+}
+
+/// What one communication step of an [`Algorithm`] took.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StepOutcome {
+    /// How often the slaves stepped over [t_n, t_n+1] (1 for an explicit scheme).
+    pub iterations: u32,
+    /// Whether the exchanged values converged (always true for an explicit scheme).
+    pub converged: bool,
+}
+
+impl StepOutcome {
+    /// One pass, nothing to converge.
+    pub fn explicit() -> Self {
+        StepOutcome { iterations: 1, converged: true }
+    }
+}
+
+/// A co-simulation algorithm: how the slaves are stepped and fed over one communication step.
+///
+/// The master owns everything else: the time grid, the exchange history, reading the outputs
+/// the algorithm asks for, the observers, the statistics. An algorithm sees the run through a
+/// [`StepContext`]: it builds its input plans once in [`Algorithm::prepare`], then for each
+/// step sets inputs, steps slaves and reads their outputs through the context. Jacobi,
+/// Gauss–Seidel and the iterated scheme are the three implementations here.
+pub trait Algorithm {
+    /// Short name for reports.
+    fn label(&self) -> String;
+    /// Whether steps may iterate (their iteration counts are then recorded).
+    fn iterates(&self) -> bool {
+        false
+    }
+    /// Checks the system against the algorithm's needs and builds its plans, before the first
+    /// step and before any output is read.
+    fn prepare(&mut self, cx: &mut StepContext<'_, '_>) -> Result<(), RunError>;
+    /// Advances every slave from `t_n` to `t_next = t_n + h`. When it returns, the context's
+    /// outputs must hold every slave's outputs at `t_next`.
+    fn step(&mut self, cx: &mut StepContext<'_, '_>, t_n: f64, h: f64, t_next: f64) -> Result<StepOutcome, SlaveError>;
+}
+
+/// A built input phase (which inputs are set from which outputs, grouped per slave and call);
+/// see [`StepContext::input_plan`].
+#[derive(Clone, Debug, Default)]
+pub struct InputPlan(Vec<InputOp>);
+
+/// The run as an [`Algorithm`] sees it: the slaves (through timed calls), the connections, the
+/// exchanged real outputs (`outputs()`, one entry per distinct source) and their history.
+pub struct StepContext<'r, 's> {
+    timed: &'r mut Timed<'s>,
+    links: &'r [Link],
+    caps: Vec<Capabilities>,
+    src_of_link: Vec<Option<usize>>,
+    groups: Vec<SourceGroup>,
+    hist: Vec<History>,
+    y: Vec<f64>,
+    extrapolation: u32,
+}
+
+impl<'r, 's> StepContext<'r, 's> {
+    pub fn n_slaves(&self) -> usize {
+        self.timed.slaves.len()
+    }
+    pub fn slave_name(&self, i: usize) -> &str {
+        self.timed.slaves[i].name()
+    }
+    pub fn capabilities(&self, i: usize) -> Capabilities {
+        self.caps[i]
+    }
+    pub fn links(&self) -> &'r [Link] {
+        self.links
+    }
+    /// The input approximation order of the run (0, 1 or 2).
+    pub fn extrapolation(&self) -> u32 {
+        self.extrapolation
+    }
+    /// Number of exchanged real outputs.
+    pub fn n_outputs(&self) -> usize {
+        self.y.len()
+    }
+    /// The exchanged real outputs as last read.
+    pub fn outputs(&self) -> &[f64] {
+        &self.y
+    }
+    /// Largest magnitude output `k` has had: its scale for relative tests.
+    pub fn nominal(&self, k: usize) -> f64 {
+        self.hist[k].nominal
+    }
+    /// Polynomial (c0 + c1·s + c2·s², s = t − t_n) of degree ≤ `order` through the history of
+    /// output `k` up to t_n.
+    pub fn polynomial(&self, k: usize, order: u32, t_n: f64) -> [f64; 3] {
+        self.hist[k].polynomial(order, t_n, None)
+    }
+    /// Builds the input phase for the links `which`, in that order, with approximation order
+    /// `order`; `newest(link)` says whether the link's source value at t_n+1 is known when the
+    /// phase runs (it then enters the polynomial).
+    pub fn input_plan(&self, which: impl Iterator<Item = usize>, order: u32, newest: impl Fn(&Link) -> bool) -> InputPlan {
+        InputPlan(input_plan(self.links, which, &self.src_of_link, &self.caps, order, newest))
+    }
+    /// Runs an input phase over [t_n, t_n + h]; with `t_next`, the current outputs are the values
+    /// at t_next for the links whose source is newest.
+    pub fn apply_inputs(&mut self, plan: &mut InputPlan, order: u32, t_n: f64, h: f64, t_next: Option<f64>) -> Result<(), SlaveError> {
+        let newest = t_next.map(|t| (t, &self.y[..]));
+        apply_inputs(self.timed, &mut plan.0, self.links, &self.hist, order, t_n, h, newest)
+    }
+    /// As [`StepContext::apply_inputs`], with `guess` as the values at t_next.
+    pub fn apply_inputs_guess(&mut self, plan: &mut InputPlan, order: u32, t_n: f64, h: f64, t_next: f64, guess: &[f64]) -> Result<(), SlaveError> {
+        apply_inputs(self.timed, &mut plan.0, self.links, &self.hist, order, t_n, h, Some((t_next, guess)))
+    }
+    /// fmi2DoStep of slave `i`.
+    pub fn do_step(&mut self, i: usize, t: f64, h: f64, no_rollback: bool) -> Result<(), SlaveError> {
+        self.timed.do_step(i, t, h, no_rollback)
+    }
+    /// Reads the exchanged outputs of every slave, or of slave `only`, into `outputs()`.
+    pub fn read_outputs(&mut self, only: Option<usize>) -> Result<(), SlaveError> {
+        read_sources(self.timed, &mut self.groups, &mut self.y, only)
+    }
+    /// fmi2GetFMUstate of slave `i` into its snapshot slot.
+    pub fn save_state(&mut self, i: usize) -> Result<(), SlaveError> {
+        self.timed.call(i, |s| s.save_state())
+    }
+    /// fmi2SetFMUstate of slave `i` from its snapshot (counted as a rollback).
+    pub fn restore_state(&mut self, i: usize) -> Result<(), SlaveError> {
+        self.timed.call(i, |s| s.restore_state())?;
+        self.timed.stats[i].rollbacks += 1;
+        Ok(())
     }
 }
 
@@ -572,12 +705,11 @@ impl Coupling {
     ) -> (RunStats, Result<(), RunError>) {
         let wall0 = Instant::now();
         let mut observer_time = Duration::ZERO;
-        let n_slaves = self.slaves.len();
         let links = self.links.clone();
         let mut timed = Timed::new(&mut self.slaves);
         let mut stats = RunStats::default();
         let mut iterations: Vec<u32> = Vec::new();
-        let result = run_inner(cfg, n_slaves, &links, &mut timed, observer, &mut observer_time, &mut stats, &mut iterations);
+        let result = run_inner(cfg, &links, &mut timed, observer, &mut observer_time, &mut stats, &mut iterations);
         stats.slaves = timed.stats.clone();
         stats.wall_seconds = wall0.elapsed().as_secs_f64();
         stats.observer_seconds = observer_time.as_secs_f64();
@@ -787,7 +919,6 @@ fn read_sources(timed: &mut Timed<'_>, groups: &mut [SourceGroup], y: &mut [f64]
 #[allow(clippy::too_many_arguments)]
 fn run_inner(
     cfg: &RunConfig,
-    n_slaves: usize,
     links: &[Link],
     timed: &mut Timed<'_>,
     observer: &mut dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String>,
@@ -798,62 +929,25 @@ fn run_inner(
     let h = cfg.step;
     let n_steps = cfg.validate().map_err(RunError::Config)?;
     let caps: Vec<Capabilities> = timed.slaves.iter().map(|s| s.capabilities()).collect();
-    if let Scheme::Iterated { .. } = cfg.scheme {
-        for (i, c) in caps.iter().enumerate() {
-            if !c.can_get_and_set_state {
-                return Err(RunError::Config(format!(
-                    "the iterated scheme needs fmi2Get/SetFMUstate, which instance '{}' does not support (canGetAndSetFMUstate=false); use --scheme gauss-seidel or jacobi",
-                    timed.slaves[i].name()
-                )));
-            }
-        }
-    }
-    let order: Vec<usize> = match &cfg.scheme {
-        Scheme::GaussSeidel { order } if !order.is_empty() => {
-            let mut seen = vec![false; n_slaves];
-            for &i in order {
-                if i >= n_slaves || seen[i] {
-                    return Err(RunError::Config(format!("Gauss–Seidel order {order:?} is not a permutation of the instances")));
-                }
-                seen[i] = true;
-            }
-            let mut o = order.clone();
-            o.extend((0..n_slaves).filter(|i| !seen[*i]));
-            o
-        }
-        _ => dependency_order(n_slaves, links),
-    };
-
-    let p = cfg.extrapolation;
     let (sources, src_of_link) = real_sources(links);
-    let mut groups = source_groups(&sources);
-    // The input phases, built once: Jacobi sets every link from the values at t_n; Gauss–Seidel
-    // sets the links into each slave before it steps (a source that stepped earlier in `order`
-    // has its value at t_n+1); the iterated scheme sets every link with the guess at t_n+1.
-    let mut plan_all: Vec<InputOp> = Vec::new();
-    let mut plan_gs: Vec<(usize, Vec<InputOp>)> = Vec::new();
-    match &cfg.scheme {
-        Scheme::Jacobi => plan_all = input_plan(links, 0..links.len(), &src_of_link, &caps, p, |_| false),
-        Scheme::GaussSeidel { .. } => {
-            let mut pos = vec![0usize; n_slaves];
-            for (k, &i) in order.iter().enumerate() {
-                pos[i] = k;
-            }
-            for &i in &order {
-                let which = (0..links.len()).filter(|&li| links[li].to.slave == i);
-                let plan = input_plan(links, which, &src_of_link, &caps, p, |l| pos[l.from.slave] < pos[i]);
-                plan_gs.push((i, plan));
-            }
-        }
-        Scheme::Iterated { .. } => plan_all = input_plan(links, 0..links.len(), &src_of_link, &caps, p.max(1), |_| true),
-    }
+    let groups = source_groups(&sources);
+    let mut algorithm = cfg.scheme.algorithm();
+    let mut cx = StepContext {
+        timed,
+        links,
+        caps,
+        src_of_link,
+        groups,
+        hist: vec![History::default(); sources.len()],
+        y: vec![0.0; sources.len()],
+        extrapolation: cfg.extrapolation,
+    };
+    algorithm.prepare(&mut cx)?;
 
     let t0 = cfg.start;
-    let mut hist: Vec<History> = vec![History::default(); sources.len()];
-    let mut y = vec![0.0; sources.len()];
-    read_sources(timed, &mut groups, &mut y, None).map_err(|source| RunError::Slave { time: t0, source })?;
-    for (k, v) in y.iter().enumerate() {
-        hist[k].push(t0, *v);
+    cx.read_outputs(None).map_err(|source| RunError::Slave { time: t0, source })?;
+    for (k, v) in cx.y.iter().enumerate() {
+        cx.hist[k].push(t0, *v);
     }
     let mut call_observer = |info: StepInfo, timed: &mut Timed<'_>, observer_time: &mut Duration| -> Result<(), RunError> {
         if !timed.timing {
@@ -864,18 +958,15 @@ fn run_inner(
         *observer_time += o0.elapsed().mul_f64(timed.weight);
         r
     };
-    call_observer(StepInfo { time: t0, step_index: 0, iterations: 0 }, timed, observer_time)?;
+    call_observer(StepInfo { time: t0, step_index: 0, iterations: 0 }, cx.timed, observer_time)?;
 
-    // buffers of the iterated scheme
-    let ns = sources.len();
-    let (mut nominal, mut guess, mut xs, mut hs) = (vec![0.0; ns], vec![0.0; ns], vec![0.0; ns], vec![0.0; ns]);
-    if let Scheme::Iterated { .. } = cfg.scheme {
+    if algorithm.iterates() {
         // grows as needed beyond the first 2^20 steps (no up-front allocation of the limit)
         iterations.reserve(n_steps.min(1 << 20) as usize);
     }
 
     for n in 0..n_steps {
-        timed.sample_step(n, n_steps);
+        cx.timed.sample_step(n, n_steps);
         let t_n = t0 + n as f64 * h;
         let t_next_regular = t0 + (n + 1) as f64 * h;
         // The step size passed is h itself (not a difference of rounded times), so every FMU
@@ -885,92 +976,21 @@ fn run_inner(
         } else {
             (t_next_regular, h)
         };
-        let fail = |source| RunError::Slave { time: t_n, source };
-        let mut iters = 1u32;
-        match &cfg.scheme {
-            Scheme::Jacobi => {
-                apply_inputs(timed, &mut plan_all, links, &hist, p, t_n, hn, None).map_err(fail)?;
-                for i in 0..n_slaves {
-                    timed.do_step(i, t_n, hn, true).map_err(fail)?;
-                }
-                read_sources(timed, &mut groups, &mut y, None).map_err(fail)?;
+        let outcome = algorithm.step(&mut cx, t_n, hn, t_next).map_err(|source| RunError::Slave { time: t_n, source })?;
+        if algorithm.iterates() {
+            if !outcome.converged {
+                stats.steps_not_converged += 1;
             }
-            Scheme::GaussSeidel { .. } => {
-                for (i, plan) in plan_gs.iter_mut() {
-                    let i = *i;
-                    apply_inputs(timed, plan, links, &hist, p, t_n, hn, Some((t_next, &y))).map_err(fail)?;
-                    timed.do_step(i, t_n, hn, true).map_err(fail)?;
-                    read_sources(timed, &mut groups, &mut y, Some(i)).map_err(fail)?;
-                }
-            }
-            Scheme::Iterated { rel_tol, max_iter, acceleration } => {
-                for i in 0..n_slaves {
-                    timed.call(i, |s| s.save_state()).map_err(fail)?;
-                }
-                let q = p.max(1);
-                // guess: extrapolation to t_n+1 (scaled by the nominal values)
-                for (k, hh) in hist.iter().enumerate() {
-                    nominal[k] = hh.nominal.max(1e-300);
-                    let c = hh.polynomial(p, t_n, None);
-                    guess[k] = c[0] + c[1] * hn + c[2] * hn * hn;
-                }
-                let mut aitken = Aitken::new(1.0);
-                let mut iqn = IqnIls::new();
-                let mut converged = false;
-                let mut k = 0u32;
-                loop {
-                    k += 1;
-                    apply_inputs(timed, &mut plan_all, links, &hist, q, t_n, hn, Some((t_next, &guess))).map_err(fail)?;
-                    for i in 0..n_slaves {
-                        timed.do_step(i, t_n, hn, false).map_err(fail)?;
-                    }
-                    read_sources(timed, &mut groups, &mut y, None).map_err(fail)?;
-                    let ok = y.iter().zip(&guess).zip(&nominal).all(|((a, g), nom)| (a - g).abs() <= rel_tol * nom);
-                    if ok || sources.is_empty() {
-                        converged = true;
-                        break;
-                    }
-                    if k >= *max_iter {
-                        break;
-                    }
-                    // next guess in scaled variables
-                    for j in 0..ns {
-                        xs[j] = guess[j] / nominal[j];
-                        hs[j] = y[j] / nominal[j];
-                    }
-                    match acceleration {
-                        Acceleration::None => {
-                            for j in 0..ns {
-                                guess[j] = hs[j] * nominal[j];
-                            }
-                        }
-                        Acceleration::Aitken | Acceleration::IqnIls => {
-                            let next = if *acceleration == Acceleration::Aitken { aitken.next(&xs, &hs) } else { iqn.next(&xs, &hs) };
-                            for j in 0..ns {
-                                guess[j] = next[j] * nominal[j];
-                            }
-                        }
-                    }
-                    for i in 0..n_slaves {
-                        timed.call(i, |s| s.restore_state()).map_err(fail)?;
-                        timed.stats[i].rollbacks += 1;
-                    }
-                }
-                if !converged {
-                    stats.steps_not_converged += 1;
-                }
-                iters = k;
-                iterations.push(k);
-            }
+            iterations.push(outcome.iterations);
         }
-        for (k, v) in y.iter().enumerate() {
-            hist[k].push(t_next, *v);
+        for (k, v) in cx.y.iter().enumerate() {
+            cx.hist[k].push(t_next, *v);
         }
         stats.steps = n + 1;
-        call_observer(StepInfo { time: t_next, step_index: n + 1, iterations: iters }, timed, observer_time)?;
+        call_observer(StepInfo { time: t_next, step_index: n + 1, iterations: outcome.iterations }, cx.timed, observer_time)?;
     }
-    for i in 0..n_slaves {
-        timed.call(i, |s| s.terminate()).map_err(|source| RunError::Slave { time: cfg.stop, source })?;
+    for i in 0..cx.n_slaves() {
+        cx.timed.call(i, |s| s.terminate()).map_err(|source| RunError::Slave { time: cfg.stop, source })?;
     }
     Ok(())
 }
