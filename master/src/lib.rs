@@ -2,7 +2,9 @@
 //!
 //! - [`import`]: unpack and check `.fmu` archives, load the shared library, call it safely.
 //! - [`system`]: SSP 1.0 system files (`.ssd`, `.ssv`, `.ssp`), connections, parameter links.
-//! - [`algorithm`]: coupling schemes over an abstract [`algorithm::Slave`].
+//! - [`slave`]: the slave interface ([`slave::Slave`], values, errors, capabilities) that the
+//!   importer implements and the algorithms use.
+//! - [`algorithm`]: coupling schemes over an abstract [`slave::Slave`].
 //! - [`output`]: CSV results, the JSON run record, plots.
 //! - [`sandbox`]: Landlock and seccomp confinement of the process that runs FMU code.
 
@@ -10,4 +12,5 @@ pub mod algorithm;
 pub mod import;
 pub mod output;
 pub mod sandbox;
+pub mod slave;
 pub mod system;
