@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dat_tensioner" guid="{7a1e3d35-58bf-b38c-a60a-33199402f2fb}" description="Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, SPEC.md section 2." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dat_tensioner" guid="{a148224d-8eae-2eaa-90a0-ab1e30daffa5}" description="Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, docs/model.md section 2." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dat_tensioner" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">

@@ -1,4 +1,4 @@
-//! Steady current profile (SPEC.md §3 "Current"): piecewise linear in z, constant beyond the
+//! Steady current profile (docs/model.md §3 "Current"): piecewise linear in z, constant beyond the
 //! first and last points. Conventions: z up, z = 0 at MWL; u along +x.
 
 // `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.

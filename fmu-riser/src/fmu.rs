@@ -227,7 +227,7 @@ impl Model for RiserFmu {
         let mut md = ModelDescription::co_simulation_fmu(
             "riser_platform",
             MODEL_IDENTIFIER,
-            "Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, SPEC.md section 3.",
+            "Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, docs/model.md section 3.",
             env!("CARGO_PKG_VERSION"),
         );
         md.default_experiment = Some(DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) });

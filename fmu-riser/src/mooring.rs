@@ -1,4 +1,4 @@
-//! Quasi-static elastic catenary mooring (SPEC.md §3 "Mooring"), the MoorPy / MAP++ single-line
+//! Quasi-static elastic catenary mooring (docs/model.md §3 "Mooring"), the MoorPy / MAP++ single-line
 //! formulation with seabed contact and no seabed friction, and the spread of lines acting on the
 //! platform.
 //!
@@ -485,7 +485,7 @@ fn initial_guess(p: &LineProps, x: f64, z: f64) -> (f64, f64) {
     (h, v)
 }
 
-/// Parameters of a spread of identical catenary lines (SPEC.md §5 "mooring").
+/// Parameters of a spread of identical catenary lines (docs/model.md §5 "mooring").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MooringParams {
     /// Number of lines, equally spaced in azimuth.
@@ -515,7 +515,7 @@ pub struct MooringParams {
 }
 
 impl Default for MooringParams {
-    /// The reference case of SPEC.md §5: three 440 m chain lines, 115 kg/m, EA = 5·10⁸ N,
+    /// The reference case of docs/model.md §5: three 440 m chain lines, 115 kg/m, EA = 5·10⁸ N,
     /// anchors at 400 m radius in 100 m of water, fairleads at 5 m radius, 8 m below the
     /// reference point.
     fn default() -> Self {
@@ -1137,7 +1137,7 @@ mod tests {
         }
     }
 
-    /// SPEC.md §5 quotes ≈ 60 kN horizontal and ≈ 140 kN vertical per line at rest for the
+    /// docs/model.md §5 quotes ≈ 60 kN horizontal and ≈ 140 kN vertical per line at rest for the
     /// reference chain; "≈" with two significant figures is read as ±5 %.
     #[test]
     fn reference_tensions_as_in_spec() {

@@ -31,7 +31,7 @@ pub struct SparParams {
     pub cd_end: f64,
     /// Additional linear heave damping as a fraction of critical, ζ·2·√(C33·(m + a33)): the radiation
     /// and viscous (strake, keel-edge) damping that strip theory leaves out (a usual practice for
-    /// spars; SPEC.md §5 leaves it open).
+    /// spars; the paper gives no value, see docs/model.md §5).
     pub heave_damping_ratio: f64,
     pub rho: f64,
     pub g: f64,
@@ -142,7 +142,7 @@ impl Spar {
         // Keel: Froude–Krylov (dynamic pressure on the keel area) + the Morison added-mass inertia
         // a33·ẇ on the fluid acceleration (the same (1 + C_a) split as the strips; −a33·z̈ is in
         // the mass matrix) + keel drag. Without the a33·ẇ term the heave RAO at 10 s is 1.41
-        // instead of the 1.2 of SPEC.md §5.
+        // instead of the ≈ 1.2 of docs/model.md §5.
         f[1] += p_keel * self.area + self.a33 * keel.dw + 0.5 * p.rho * p.cd_end * self.area * wr.abs() * wr - self.c_heave * qd[1];
         f
     }

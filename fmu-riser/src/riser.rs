@@ -449,7 +449,7 @@ impl RiserLine {
 mod tests {
     use super::*;
 
-    /// 16"×5/8" steel pipe as in SPEC §5, with optional switches for the tests.
+    /// 16"×5/8" steel pipe as in docs/model.md §5, with optional switches for the tests.
     fn props(cd: f64, bending: bool) -> RiserProps {
         RiserProps {
             od: 0.4064,

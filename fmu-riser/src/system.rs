@@ -1,5 +1,5 @@
 //! The assembled `riser_platform` model: waves, current, spar, mooring, riser, LMRP, winch wire,
-//! end stop (SPEC.md §3), stepped by velocity Verlet with one force evaluation per internal step.
+//! end stop (docs/model.md §3), stepped by velocity Verlet with one force evaluation per internal step.
 //!
 //! Modelling decisions (see also the module docs of `riser`, `platform`, `winch`):
 //! * Platform reference point on the centreline at MWL; the cylinder attachment at body z_att;
@@ -65,7 +65,7 @@ pub enum SeaKind {
     Jonswap,
 }
 
-/// All parameters, SI units. Defaults: SPEC.md §5 reference case in calm water.
+/// All parameters, SI units. Defaults: docs/model.md §5 reference case in calm water.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Params {
     pub rho: f64,
@@ -1230,7 +1230,7 @@ mod tests {
     /// equilibrium (riser lengths from the tension distribution, wire stretched to carry
     /// tension_start, hull ballasted), so only rounding (~1e-16 relative of ~1e6 N forces)
     /// drives any motion. Over 60 s heave, ring and LMRP must stay within 1 mm and the wire
-    /// tension within 0.1 % (SPEC §7 / brief).
+    /// tension within 0.1 % (docs/model.md §3 "Statics").
     #[test]
     fn calm_static_state_stays_static() {
         let mut p = Params::default();
@@ -1398,7 +1398,7 @@ mod tests {
         worst
     }
 
-    /// Internal step halving (SPEC §3 numerics), connected in the reference sea (H = 2 m,
+    /// Internal step halving (docs/model.md §3 "Numerics"), connected in the reference sea (H = 2 m,
     /// T = 10 s) with a 20 s ramp so that no end-stop contact occurs, over [−20, 0] s with a
     /// compensating stand-in tensioner. Velocity Verlet is second order: the difference is ≈ 3/4
     /// of the coarse-step error. All reference outputs must agree within 0.1 % of their scale
@@ -1489,7 +1489,7 @@ mod tests {
     }
 
     /// Coupled surge–pitch free oscillation of the platform in the full system (calm, drag off,
-    /// stand-in tensioner): SPEC §5 wants the pitch period well away from the 10 s wave period.
+    /// stand-in tensioner): docs/model.md §5 wants the pitch period well away from the 10 s wave period.
     /// The period follows from the 2×2 surge–pitch mass matrix and the restoring (C55, riser and
     /// mooring); expected ≈ 7 s. Assert only |T − 10 s| > 1.5 s and report the value.
     #[test]

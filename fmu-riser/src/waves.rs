@@ -1,5 +1,5 @@
 //! Linear (Airy) waves in finite depth, Wheeler stretching, JONSWAP seas and the start-up ramp
-//! (SPEC.md §3 "Waves", "Ramp").
+//! (docs/model.md §3 "Waves", "Ramp").
 //!
 //! Conventions: z up, z = 0 at mean water level (MWL), seabed at z = −h, x along the wave
 //! direction. A component is η = a·cos(k·x − ω·t + φ); a positive k travels towards +x.

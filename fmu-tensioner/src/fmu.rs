@@ -166,7 +166,7 @@ impl Model for TensionerFmu {
         let mut md = ModelDescription::co_simulation_fmu(
             "dat_tensioner",
             MODEL_IDENTIFIER,
-            "Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, SPEC.md section 2.",
+            "Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, docs/model.md section 2.",
             env!("CARGO_PKG_VERSION"),
         );
         md.default_experiment = Some(DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) });

@@ -1,4 +1,4 @@
-//! `dat_tensioner`: the hydro-pneumatic Direct Acting Tensioner (DAT) of SPEC.md §2.
+//! `dat_tensioner`: the hydro-pneumatic Direct Acting Tensioner (DAT) of docs/model.md §2.
 //!
 //! [`model`] is the pure physics (no FFI, no I/O, deterministic).
 pub mod model;

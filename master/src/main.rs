@@ -330,7 +330,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     coupling.initialize(start, Some(stop), &sys.values).map_err(|e| anyhow!("initialization failed {e}"))?;
     let init_seconds = init_wall.elapsed().as_secs_f64();
 
-    // static consistency checks (SPEC §4)
+    // static consistency checks (docs/model.md §4)
     let mut check_results = Vec::new();
     let mut failed_checks = Vec::new();
     for (c, ra, rb) in &checks {

@@ -4,7 +4,7 @@ dat_tensioner with the paper's Gauss-Seidel scheme (riser first, the tensioner o
 It is the independent reference for `cosim` (tests/python/test_parity.py compares the two to 1e-9) and
 the baseline of `cargo xtask bench` (python tests/python/pymaster.py --bench ...).
 
-Connections (SPEC.md section 4, kinetic-kinematic):
+Connections (docs/model.md §4, kinetic-kinematic):
     riser.winch.tension -> tensioner.rod.force     riser.winch.accel -> tensioner.rod.accel
     riser.platform.accel_z -> tensioner.platform.accel_z   riser.disconnected -> tensioner.arv.trigger
     tensioner.piston.velocity -> riser.winch.payout_rate   tensioner.piston.payout -> riser.winch.payout

@@ -1,4 +1,4 @@
-"""The paper's scenarios (SPEC.md 5.1) run by `cosim` and the behaviours of SPEC.md 5.2 items 1-3
+"""The paper's scenarios (docs/model.md §5.1) run by `cosim` and the behaviours of docs/model.md §5.2 items 1-3
 asserted on the results (issue 4, item 7).
 
 Each scenario runs once per session over the full [-8, 80] s at the examples' default scheme and step.
@@ -50,7 +50,7 @@ def contacts(d, i):
 
 
 def test_calm_disconnect(results):
-    """SPEC 5.2-1 (paper Figs. 6, 7)."""
+    """docs/model.md §5.2-1 (paper Figs. 6, 7)."""
     d = results("calm-disconnect")
     i = split(d)
     before, after = contacts(d, i)
@@ -77,7 +77,7 @@ def test_calm_disconnect(results):
 
 @pytest.mark.parametrize("name", ["waves-2m", "waves-2m-current"])
 def test_waves_2m(results, name):
-    """SPEC 5.2-2 (paper Fig. 8): compensating mode while connected, a few cap-end hits after the
+    """docs/model.md §5.2-2 (paper Fig. 8): compensating mode while connected, a few cap-end hits after the
     disconnect, then at rest; flex-joint angles vary with the waves (and the current)."""
     d = results(name)
     i = split(d)
@@ -96,7 +96,7 @@ def test_current_shifts_the_flex_joint_angles(results):
 
 
 def test_waves_3_5m(results):
-    """SPEC 5.2-3 (paper Fig. 9): the piston hits the gland end while connected, on a crest, and the
+    """docs/model.md §5.2-3 (paper Fig. 9): the piston hits the gland end while connected, on a crest, and the
     cylinder force spikes there."""
     d = results("waves-3.5m")
     i = split(d)

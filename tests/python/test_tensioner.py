@@ -46,7 +46,7 @@ def test_static_force_holds_the_start_stroke():
 
 def test_recoil_to_cap_end():
     """Force dropped to the disconnected stack weight (288 kN): the piston retracts to the cap-end stop,
-    the HPV-circuit pressure falls and the LPV-circuit pressure rises (SPEC 5.2-1)."""
+    the HPV-circuit pressure falls and the LPV-circuit pressure rises (docs/model.md §5.2-1)."""
     r = fmpy_run(288e3, 10.0)
     y = r["piston.stroke"]
     assert y.min() < 0.0 + 1e-3  # reaches the cap end (penetration into the stop is tiny and positive)

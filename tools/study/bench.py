@@ -1,4 +1,4 @@
-"""Benchmarks (DESIGN.md, SPEC.md 5.2-5): the five scenarios at the default scheme and step with `cosim`, and
+"""Benchmarks (docs/model.md §5.2-5): the five scenarios at the default scheme and step with `cosim`, and
 waves-2m with the FMPy reference master tests/python/pymaster.py in the same run. Writes docs/benchmarks.md.
 
 Run it through `cargo xtask bench` (builds the FMUs and the master, provides the venv):

@@ -2,8 +2,8 @@
 
     python3 tools/study/make_kk.py            (run from the repository root)
 
-The kinetic-kinematic files in examples/ (force into the tensioner, velocity out of it, SPEC.md section 4)
-are the source; the variant swaps the exchange direction (SPEC.md section 1, last paragraph):
+The kinetic-kinematic files in examples/ (force into the tensioner, velocity out of it, docs/model.md §4)
+are the source; the variant swaps the exchange direction (docs/model.md §1):
 
     tensioner coupling.mode = 1: input rod.velocity, output rod.force_out
     riser     coupling.mode = 1: input winch.force,  output winch.velocity

@@ -1,4 +1,4 @@
-"""Coupling study (SPEC.md section 6): runs `cosim` over schemes x communication steps x exchange directions
+"""Coupling study (docs/model.md §6): runs `cosim` over schemes x communication steps x exchange directions
 on calm-disconnect (and waves-2m for the tension fluctuation), computes the metrics against a strongly coupled
 reference at a very small step, and writes docs/coupling-study.md with tables and docs/img/study-*.png.
 
@@ -170,7 +170,7 @@ def metrics(r, ref=None, stop=None):
     m["max_T"] = float(np.max(T))
     m["max_abs_T"] = float(np.max(np.abs(T)))
     m["contacts"] = int(c["tensioner.endstop.contacts"][-1]) if "tensioner.endstop.contacts" in c else -1
-    # fluctuation in the connected phase after the ramp (SPEC 5.2-4)
+    # fluctuation in the connected phase after the ramp (docs/model.md §5.2-4)
     conn = (t >= 0.0) & (t < T_DISCONNECT - SMOOTH)
     if conn.sum() > 10:
         ma = moving_average(t, T, SMOOTH)
@@ -303,7 +303,7 @@ def write_doc(a, res, refs, refconv, long, stack_mass, stop_calm, wall_all, R):
     plots = make_plots(res, refs, img)
     L = []
     w = L.append
-    w("# Coupling study (SPEC.md §6)\n")
+    w("# Coupling study (model.md §6)\n")
     w("Every number and figure in this file is produced by `cargo xtask study` (tools/study/study.py driving "
       "`target/release/cosim`); do not edit by hand. The command reran "
       f"{R.n} of its {R.total} co-simulations in {R.seconds:.0f} s ({wall_all:.0f} s in total with the analysis; a "

@@ -1,4 +1,4 @@
-//! Pure physics of the hydro-pneumatic Direct Acting Tensioner (SPEC.md §2): no FFI, no I/O,
+//! Pure physics of the hydro-pneumatic Direct Acting Tensioner (docs/model.md §2): no FFI, no I/O,
 //! deterministic. See [`tensioner`] for the equations, signs and numerics, [`params`] for the
 //! reference case and its sizing arithmetic.
 

@@ -24,7 +24,7 @@ pub struct ParamError {
     pub reason: String,
 }
 
-/// Every parameter of the DAT model, SI units. `Default` is the reference case of SPEC.md §5.
+/// Every parameter of the DAT model, SI units. `Default` is the reference case of docs/model.md §5.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Params {
     // ---- cylinder geometry ----
@@ -41,7 +41,7 @@ pub struct Params {
     pub dead_length: f64,
     /// Piston-and-rod mass m_p [kg].
     pub m_piston: f64,
-    /// Interface mass M_int [kg] (SPEC.md §2, mass element). Used in `ForceIn` mode only.
+    /// Interface mass M_int [kg] (docs/model.md §2, mass element). Used in `ForceIn` mode only.
     pub m_interface: f64,
     // ---- LPV circuit (cap side, air) ----
     /// LPV volume [m³]; V_L = V_LPV + A_cap·(y + δ).
@@ -125,7 +125,7 @@ pub struct Params {
     pub rel_tol: f64,
 }
 
-/// Static wire tension of the reference case [N] (SPEC.md §5: 30 % overpull on ≈ 288 kN).
+/// Static wire tension of the reference case [N] (docs/model.md §5: 30 % overpull on ≈ 288 kN).
 pub const REFERENCE_STATIC_TENSION: f64 = 374.0e3;
 /// Rod force after the disconnect in the reference case [N]: the stack's submerged weight.
 pub const REFERENCE_RECOIL_FORCE: f64 = 288.0e3;
@@ -133,7 +133,7 @@ pub const REFERENCE_RECOIL_FORCE: f64 = 288.0e3;
 pub const REFERENCE_ARV_RECOIL_VELOCITY: f64 = -0.5;
 
 impl Default for Params {
-    /// The "basic realistic system" of SPEC.md §5.
+    /// The "basic realistic system" of docs/model.md §5.
     ///
     /// `a_ann` comes from [`Params::annulus_area_for_static_force`] with 374 kN:
     /// A_rod = π·0.15²/4 = 0.017 671 m²; m_p·g = 1500·9.806 65 = 14 710.0 N;
@@ -230,7 +230,7 @@ impl Params {
     /// - accumulator damper: c_acc·Q/A_acc² = 5·10⁴·(−0.064 796)/0.25 = −12 959 Pa;
     /// - ARV: −601 890 + 5 454 + 12 959 = −583 477 Pa = ρ·Q·|Q|/(2·C_D²·A_ARV²) (its one-sided
     ///   weight is 1 − 10⁻⁵ here), so A_ARV = |Q|·√(ρ/(2·C_D²·583 477)) = 0.064 796·0.044 76
-    ///   = 2.90·10⁻³ m² ≈ 29 cm² (SPEC.md's "≈ 25 cm²" was a rough figure).
+    ///   = 2.90·10⁻³ m² ≈ 29 cm² (the first hand estimate of ≈ 25 cm², docs/model.md §5, was a rough figure).
     ///
     /// Returns NaN when no positive area can do it (the other losses already exceed the need).
     pub fn arv_area_for_steady_recoil(&self, f_rod: f64, v: f64) -> f64 {

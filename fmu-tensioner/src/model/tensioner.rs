@@ -1,5 +1,5 @@
 //! The DAT cylinder with its gas circuits, oil line, ARV, end stops, friction and mass element
-//! (SPEC.md §2), and its time stepping.
+//! (docs/model.md §2), and its time stepping.
 //!
 //! # Sign conventions
 //! - y: rod extension (stroke), y = 0 fully retracted (cap-end stop), y = S gland-end stop.

@@ -1,4 +1,4 @@
-//! Closed-form checks of the DAT model (SPEC.md §7, tensioner items), derived for our parameters.
+//! Closed-form checks of the DAT model (docs/model.md §7, tensioner items), derived for our parameters.
 //!
 //! Integrator-error tolerances: the adaptive Dormand–Prince step keeps every local error below
 //! `rel_tol`·(|x| + reference) (max norm), so after N accepted sub-steps an invariant that depends
@@ -75,7 +75,7 @@ fn default_area_gives_reference_static_tension() {
     let t = Tensioner::new(Params::default()).unwrap();
     let f = t.force_start();
     assert!((f - 374.0e3).abs() < 1.0e-9 * 374.0e3, "force_start = {f}");
-    // SPEC.md §5: A_ann ≈ 0.125 m² (a rough figure); ours follows from the 374 kN balance.
+    // The first hand estimate A_ann ≈ 0.125 m² (docs/model.md §5) was rough; ours follows from the 374 kN balance.
     let p = t.params();
     assert!(
         (p.a_ann - 388_774.9 / 3.0e6).abs() < 1e-6,
@@ -497,7 +497,7 @@ fn end_stop_bounce_without_damping_is_elastic() {
     assert!(e_v < 1e-6 + integ_bound(&t, 10.0));
 }
 
-/// The paper's calm disconnect (SPEC.md §5.2-1), tensioner alone: the rod force drops from
+/// The paper's calm disconnect (docs/model.md §5.2-1), tensioner alone: the rod force drops from
 /// force_start (374 kN) to the stack's 288 kN. The 86 kN unbalance retracts the piston: V_L
 /// shrinks (p_L and T_L rise), V_H grows (p_H falls); the cap-end stop is hit (contact count > 0),
 /// the stop never pulls, and the piston comes to rest on it with the static penetration
@@ -685,7 +685,7 @@ fn velocity_in_returns_static_force_at_rest() {
 /// The default ARV area holds a steady 0.5 m/s retraction under 288 kN at y0: after the valve has
 /// closed (held at y0 for t_close), the VelocityIn balance at v = −0.5 m/s (a_est = 0) must give
 /// F_rod = 288 kN, which is what `arv_area_for_steady_recoil` solved for (rounding only).
-/// SPEC.md §5 expects ≈ 25 cm².
+/// The first hand estimate (docs/model.md §5) was ≈ 25 cm².
 #[test]
 fn default_arv_area_holds_steady_recoil() {
     let mut p = velocity_in(Params::default());

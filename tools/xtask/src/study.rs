@@ -1,4 +1,4 @@
-//! `cargo xtask study`: the coupling study of SPEC.md §6.
+//! `cargo xtask study`: the coupling study of docs/model.md §6.
 //!
 //! Builds and packages the FMUs and the master, makes sure the venv has numpy and matplotlib, then runs
 //! tools/study/study.py, which drives `target/release/cosim` over schemes × communication steps ×
