@@ -299,6 +299,8 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         bail!("--vars {:?} selects no variable; use globs like 'riser.*' or '*.p'", a.vars);
     }
     // bonds
+    // Every variable an observer reads, read once per step (cosim::algorithm::Watch).
+    let mut watch = cosim::algorithm::Watch::new();
     let mut bonds = Vec::new();
     for b in &settings.bonds {
         let r = |n: &str| -> Result<(usize, u32)> {
@@ -308,7 +310,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             }
             Ok((v.slave, v.var.value_reference))
         };
-        bonds.push(BondAccumulator::new(&b.name, [r(&b.force_output)?, r(&b.force_input)?, r(&b.velocity_output)?, r(&b.velocity_input)?]));
+        bonds.push(BondAccumulator::new(&b.name, [r(&b.force_output)?, r(&b.force_input)?, r(&b.velocity_output)?, r(&b.velocity_input)?], &mut watch));
     }
     let checks: Vec<_> = settings
         .checks
@@ -369,7 +371,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         );
     }
     let csv_path = out_dir.join("results.csv");
-    let mut rec = Recorder::create(&csv_path, columns, a.every, matches!(scheme, Scheme::Iterated { .. }), n_steps)
+    let mut rec = Recorder::create(&csv_path, columns, a.every, matches!(scheme, Scheme::Iterated { .. }), n_steps, &mut watch)
         .with_context(|| format!("cannot write {}", csv_path.display()))?;
     let cfg = RunConfig { scheme: scheme.clone(), extrapolation, start, stop, step };
     let bar = if std::io::stderr().is_terminal() {
@@ -384,11 +386,11 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     };
     let wall = std::time::Instant::now();
     let mut last_time = start;
-    let (stats, result) = coupling.run(&cfg, &mut |info, slaves| {
+    let (stats, result) = coupling.run_observed(&cfg, &watch, &mut |info, obs| {
         last_time = info.time;
-        rec.record(info, slaves)?;
+        rec.record(info, obs)?;
         for b in bonds.iter_mut() {
-            b.accumulate(info, slaves)?;
+            b.accumulate(info, obs)?;
         }
         if let Some(pb) = &bar {
             if info.step_index % 200 == 0 || info.step_index == n_steps {

@@ -19,11 +19,13 @@ mod accel;
 mod gauss_seidel;
 mod iterated;
 mod jacobi;
+mod observe;
 
 pub use accel::{Aitken, IqnIls};
 pub use gauss_seidel::GaussSeidel;
 pub use iterated::Iterated;
 pub use jacobi::Jacobi;
+pub use observe::{Handle, Observation, Watch};
 
 use serde::Serialize;
 use std::time::{Duration, Instant};
@@ -563,13 +565,29 @@ impl Coupling {
         cfg: &RunConfig,
         observer: &mut dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String>,
     ) -> (RunStats, Result<(), RunError>) {
+        self.run_any(cfg, &Watch::new(), ObserverFn::Slaves(observer))
+    }
+
+    /// As [`Coupling::run`], with read-only observers: after initialization and after every
+    /// step the variables in `watch` are read once (grouped, and copied from the exchange where
+    /// it has just read them) and `observer` sees only that [`Observation`].
+    pub fn run_observed(
+        &mut self,
+        cfg: &RunConfig,
+        watch: &Watch,
+        observer: &mut dyn FnMut(StepInfo, &Observation) -> Result<(), String>,
+    ) -> (RunStats, Result<(), RunError>) {
+        self.run_any(cfg, watch, ObserverFn::Cached(observer))
+    }
+
+    fn run_any(&mut self, cfg: &RunConfig, watch: &Watch, mut observer: ObserverFn<'_>) -> (RunStats, Result<(), RunError>) {
         let wall0 = Instant::now();
         let mut observer_time = Duration::ZERO;
         let links = self.links.clone();
         let mut timed = Timed::new(&mut self.slaves);
         let mut stats = RunStats::default();
         let mut iterations: Vec<u32> = Vec::new();
-        let result = run_inner(cfg, &links, &mut timed, observer, &mut observer_time, &mut stats, &mut iterations);
+        let result = run_inner(cfg, &links, &mut timed, watch, &mut observer, &mut observer_time, &mut stats, &mut iterations);
         stats.slaves = timed.stats.clone();
         stats.wall_seconds = wall0.elapsed().as_secs_f64();
         stats.observer_seconds = observer_time.as_secs_f64();
@@ -776,12 +794,21 @@ fn read_sources(timed: &mut Timed<'_>, groups: &mut [SourceGroup], y: &mut [f64]
     Ok(())
 }
 
+/// What the step loop calls after initialization and after each communication step.
+enum ObserverFn<'o> {
+    /// The observer reads the slaves itself ([`Coupling::run`]).
+    Slaves(&'o mut dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String>),
+    /// The observer reads the watched values only ([`Coupling::run_observed`]).
+    Cached(&'o mut dyn FnMut(StepInfo, &Observation) -> Result<(), String>),
+}
+
 #[allow(clippy::too_many_arguments)]
 fn run_inner(
     cfg: &RunConfig,
     links: &[Link],
     timed: &mut Timed<'_>,
-    observer: &mut dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String>,
+    watch: &Watch,
+    observer: &mut ObserverFn<'_>,
     observer_time: &mut Duration,
     stats: &mut RunStats,
     iterations: &mut Vec<u32>,
@@ -791,6 +818,7 @@ fn run_inner(
     let caps: Vec<Capabilities> = timed.slaves.iter().map(|s| s.capabilities()).collect();
     let (sources, src_of_link) = real_sources(links);
     let groups = source_groups(&sources);
+    let (mut observe_plan, mut observation) = observe::ObservePlan::new(watch, &sources);
     let mut algorithm = cfg.scheme.algorithm();
     let mut cx = StepContext {
         timed,
@@ -809,16 +837,22 @@ fn run_inner(
     for (k, v) in cx.y.iter().enumerate() {
         cx.hist[k].push(t0, *v);
     }
-    let mut call_observer = |info: StepInfo, timed: &mut Timed<'_>, observer_time: &mut Duration| -> Result<(), RunError> {
-        if !timed.timing {
-            return observer(info, timed.slaves).map_err(|message| RunError::Observer { time: info.time, message });
+    let mut call_observer = |info: StepInfo, cx: &mut StepContext<'_, '_>, observer_time: &mut Duration| -> Result<(), RunError> {
+        if !watch.is_empty() {
+            observe_plan.refresh(cx, &mut observation).map_err(|source| RunError::Slave { time: info.time, source })?;
         }
-        let o0 = Instant::now();
-        let r = observer(info, timed.slaves).map_err(|message| RunError::Observer { time: info.time, message });
-        *observer_time += o0.elapsed().mul_f64(timed.weight);
+        let o0 = cx.timed.timing.then(Instant::now);
+        let r = match observer {
+            ObserverFn::Slaves(f) => f(info, cx.timed.slaves),
+            ObserverFn::Cached(f) => f(info, &observation),
+        }
+        .map_err(|message| RunError::Observer { time: info.time, message });
+        if let Some(o0) = o0 {
+            *observer_time += o0.elapsed().mul_f64(cx.timed.weight);
+        }
         r
     };
-    call_observer(StepInfo { time: t0, step_index: 0, iterations: 0 }, cx.timed, observer_time)?;
+    call_observer(StepInfo { time: t0, step_index: 0, iterations: 0 }, &mut cx, observer_time)?;
 
     if algorithm.iterates() {
         // grows as needed beyond the first 2^20 steps (no up-front allocation of the limit)
@@ -847,7 +881,7 @@ fn run_inner(
             cx.hist[k].push(t_next, *v);
         }
         stats.steps = n + 1;
-        call_observer(StepInfo { time: t_next, step_index: n + 1, iterations: outcome.iterations }, cx.timed, observer_time)?;
+        call_observer(StepInfo { time: t_next, step_index: n + 1, iterations: outcome.iterations }, &mut cx, observer_time)?;
     }
     for i in 0..cx.n_slaves() {
         cx.timed.call(i, |s| s.terminate()).map_err(|source| RunError::Slave { time: cfg.stop, source })?;

@@ -3,7 +3,7 @@
 
 pub mod plot;
 
-use crate::algorithm::{Slave, StepInfo, Value, VarType};
+use crate::algorithm::{Handle, Observation, StepInfo, Value, VarRef, VarType, Watch};
 use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
@@ -17,7 +17,6 @@ pub struct Column {
     pub ty: VarType,
 }
 
-/// Matches `name` against a glob with `*` (any run) and `?` (one character).
 /// A system name from a file (`name` of an .ssd) made safe as one directory name under
 /// `out/`: characters other than ASCII letters, digits, `-`, `_` and `.` become `_`, and a
 /// result that is empty or made only of dots becomes `_` + the rest, so that content can
@@ -39,6 +38,7 @@ pub fn default_output_dir(name: &str) -> std::path::PathBuf {
     Path::new("out").join(safe_dir_name(name))
 }
 
+/// Matches `name` against a glob with `*` (any run) and `?` (one character).
 pub fn glob_match(pattern: &str, name: &str) -> bool {
     let p: Vec<char> = pattern.chars().collect();
     let n: Vec<char> = name.chars().collect();
@@ -71,8 +71,6 @@ pub fn selected(globs: &[String], name: &str) -> bool {
     globs.is_empty() || globs.iter().any(|g| glob_match(g.trim(), name))
 }
 
-/// Writes `results.csv` rows as the run goes (every `every`-th communication point and the
-/// last one). Booleans are written as 0/1 so that every column is numeric.
 /// One recorded value.
 enum Cell {
     F(f64),
@@ -89,6 +87,9 @@ enum Msg {
     Flush(std::sync::mpsc::SyncSender<std::io::Result<()>>),
 }
 
+/// Writes `results.csv` rows as the run goes (every `every`-th communication point and the
+/// last one). Booleans are written as 0/1 so that every column is numeric.
+///
 /// Writes results.csv. The simulation thread only reads the values (grouped fmi2Get calls) and hands
 /// each row to a writer thread that formats and writes it, so on a machine with two cores the text
 /// formatting (most of the cost of a full-resolution CSV) runs beside the co-simulation instead of
@@ -100,13 +101,10 @@ pub struct Recorder {
     every: u64,
     iterations_column: bool,
     rows: u64,
-    /// grouped reads: for each slave, (vrs, column indices) per type
-    groups: Vec<(usize, VarType, Vec<u32>, Vec<usize>)>,
+    /// each column's place in the run's observation
+    handles: Vec<Handle>,
     last_written: Option<u64>,
     n_steps: u64,
-    buf_f: Vec<f64>,
-    buf_i: Vec<i32>,
-    buf_b: Vec<bool>,
     pending: Vec<Vec<Cell>>,
 }
 
@@ -164,7 +162,9 @@ fn writer_thread(file: std::fs::File, rx: std::sync::mpsc::Receiver<Msg>) -> std
 }
 
 impl Recorder {
-    pub fn create(path: &Path, columns: Vec<Column>, every: u64, iterations_column: bool, n_steps: u64) -> std::io::Result<Recorder> {
+    /// Creates the file and writes the header; every column is added to `watch`, the run's
+    /// set of observed variables.
+    pub fn create(path: &Path, columns: Vec<Column>, every: u64, iterations_column: bool, n_steps: u64, watch: &mut Watch) -> std::io::Result<Recorder> {
         let f = std::fs::File::create(path)?;
         let (tx, rx) = std::sync::mpsc::sync_channel::<Msg>(4096);
         let writer = std::thread::Builder::new().name("results.csv".into()).spawn(move || writer_thread(f, rx))?;
@@ -174,16 +174,7 @@ impl Recorder {
             header.push(Cell::S("cosim.iterations".into()));
         }
         tx.send(Msg::Rows(vec![header])).map_err(|_| std::io::Error::other("the results writer stopped"))?;
-        let mut groups: Vec<(usize, VarType, Vec<u32>, Vec<usize>)> = Vec::new();
-        for (k, c) in columns.iter().enumerate() {
-            match groups.iter_mut().find(|g| g.0 == c.slave && g.1 == c.ty) {
-                Some(g) => {
-                    g.2.push(c.vr);
-                    g.3.push(k);
-                }
-                None => groups.push((c.slave, c.ty, vec![c.vr], vec![k])),
-            }
-        }
+        let handles = columns.iter().map(|c| watch.add(VarRef { slave: c.slave, vr: c.vr }, c.ty)).collect();
         Ok(Recorder {
             tx: Some(tx),
             writer: Some(writer),
@@ -191,12 +182,9 @@ impl Recorder {
             every: every.max(1),
             iterations_column,
             rows: 0,
-            groups,
+            handles,
             last_written: None,
             n_steps,
-            buf_f: Vec::new(),
-            buf_i: Vec::new(),
-            buf_b: Vec::new(),
             pending: Vec::with_capacity(BATCH),
         })
     }
@@ -210,7 +198,7 @@ impl Recorder {
     }
 
     /// Records one communication point if it is selected by the decimation.
-    pub fn record(&mut self, info: StepInfo, slaves: &mut [Box<dyn Slave>]) -> Result<(), String> {
+    pub fn record(&mut self, info: StepInfo, obs: &Observation) -> Result<(), String> {
         if info.step_index % self.every != 0 && info.step_index != self.n_steps {
             return Ok(());
         }
@@ -220,39 +208,12 @@ impl Recorder {
         let n = self.columns.len();
         let mut row: Vec<Cell> = Vec::with_capacity(n + 2);
         row.push(Cell::F(info.time));
-        row.extend((0..n).map(|_| Cell::I(0)));
-        for (slave, ty, vrs, idx) in &self.groups {
-            let s = &mut slaves[*slave];
-            match ty {
-                VarType::Real => {
-                    self.buf_f.resize(vrs.len(), 0.0);
-                    s.get_real(vrs, &mut self.buf_f).map_err(|e| e.to_string())?;
-                    for (k, x) in idx.iter().zip(&self.buf_f) {
-                        row[*k + 1] = Cell::F(*x);
-                    }
-                }
-                VarType::Integer => {
-                    self.buf_i.resize(vrs.len(), 0);
-                    s.get_integer(vrs, &mut self.buf_i).map_err(|e| e.to_string())?;
-                    for (k, x) in idx.iter().zip(&self.buf_i) {
-                        row[*k + 1] = Cell::I(*x);
-                    }
-                }
-                VarType::Boolean => {
-                    self.buf_b.resize(vrs.len(), false);
-                    s.get_boolean(vrs, &mut self.buf_b).map_err(|e| e.to_string())?;
-                    for (k, x) in idx.iter().zip(&self.buf_b) {
-                        row[*k + 1] = Cell::I(*x as i32);
-                    }
-                }
-                VarType::String => {
-                    let v = s.get_string(vrs).map_err(|e| e.to_string())?;
-                    for (k, x) in idx.iter().zip(v) {
-                        row[*k + 1] = Cell::S(x);
-                    }
-                }
-            }
-        }
+        row.extend(self.handles.iter().map(|&h| match h.var_type() {
+            VarType::Real => Cell::F(obs.real(h)),
+            VarType::Integer => Cell::I(obs.integer(h)),
+            VarType::Boolean => Cell::I(obs.boolean(h) as i32),
+            VarType::String => Cell::S(obs.string(h).to_string()),
+        }));
         if self.iterations_column {
             row.push(Cell::I(info.iterations as i32));
         }
@@ -327,7 +288,7 @@ fn ryu_like(x: f64) -> String {
 pub struct BondAccumulator {
     pub name: String,
     #[serde(skip)]
-    refs: [(usize, u32); 4],
+    handles: [Handle; 4],
     /// Σ h·F_out·v_in: energy through the bond as seen by the force side.
     pub energy_force_side: f64,
     /// Σ h·F_in·v_out: as seen by the velocity side.
@@ -340,18 +301,15 @@ pub struct BondAccumulator {
 
 impl BondAccumulator {
     /// `refs`: force output, force input, velocity output, velocity input (slave, vr).
-    pub fn new(name: &str, refs: [(usize, u32); 4]) -> Self {
-        BondAccumulator { name: name.into(), refs, energy_force_side: 0.0, energy_velocity_side: 0.0, residual: 0.0, last_time: None }
+    /// The four variables are added to `watch`, the run's set of observed variables.
+    pub fn new(name: &str, refs: [(usize, u32); 4], watch: &mut Watch) -> Self {
+        let handles = refs.map(|(slave, vr)| watch.add(VarRef { slave, vr }, VarType::Real));
+        BondAccumulator { name: name.into(), handles, energy_force_side: 0.0, energy_velocity_side: 0.0, residual: 0.0, last_time: None }
     }
 
     /// Adds the step that ended at `info.time`, with the input values held during it.
-    pub fn accumulate(&mut self, info: StepInfo, slaves: &mut [Box<dyn Slave>]) -> Result<(), String> {
-        let mut v = [0.0; 4];
-        for (k, (s, vr)) in self.refs.iter().enumerate() {
-            let mut x = [0.0];
-            slaves[*s].get_real(&[*vr], &mut x).map_err(|e| e.to_string())?;
-            v[k] = x[0];
-        }
+    pub fn accumulate(&mut self, info: StepInfo, obs: &Observation) -> Result<(), String> {
+        let v = self.handles.map(|h| obs.real(h));
         if let Some(t0) = self.last_time {
             let h = info.time - t0;
             let a = h * v[0] * v[3];
