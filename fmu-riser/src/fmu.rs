@@ -1,7 +1,7 @@
 //! The `riser_platform` FMU: the variable table and the one export-macro call. FMI call order,
 //! pointers, panics and FMU state are handled by `fmi2::export`; the physics is in [`crate::system`].
 
-use crate::system::{CouplingMode, Inputs, Outputs, Params, PayoutMode, RiserPlatform, SeaKind};
+use crate::system::{CouplingMode, Inputs, Outputs, ParamError, Params, PayoutMode, RestoreError, RiserPlatform, SeaKind};
 use fmi2::description::{Causality::*, DefaultExperiment, ModelDescription, Variability::*};
 use fmi2::table::{Boolean, Integer, Lazy, Physics, Real, Table};
 use fmi2::{Model, ModelError, ModelResult};
@@ -17,13 +17,67 @@ struct Codes {
     payout_mode: i32,
 }
 
+/// The instance data. An FMU state coming back through fmi2DeSerializeFMUstate is re-validated
+/// before it is accepted ([`Unchecked`]); on failure the export layer reports fmi2Error and keeps
+/// the previous state. (fmi2SetFMUstate takes in-memory states this instance made itself.)
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(try_from = "Unchecked")]
 pub struct RiserFmu {
     p: Params,
     codes: Codes,
     inp: Inputs,
     start_time: f64,
     lazy: Lazy<RiserPlatform, Outputs>,
+}
+
+/// [`RiserFmu`] as read from bytes, before the checks: the same fields in the same order (so the
+/// same serialised form).
+#[derive(Deserialize)]
+struct Unchecked {
+    p: Params,
+    codes: Codes,
+    inp: Inputs,
+    start_time: f64,
+    lazy: Lazy<RiserPlatform, Outputs>,
+}
+
+impl TryFrom<Unchecked> for RiserFmu {
+    type Error = String;
+    fn try_from(u: Unchecked) -> Result<Self, String> {
+        let f = RiserFmu { p: u.p, codes: u.codes, inp: u.inp, start_time: u.start_time, lazy: u.lazy };
+        f.check_restored().map_err(|e| format!("the riser_platform state was refused: {e}"))?;
+        Ok(f)
+    }
+}
+
+impl RiserFmu {
+    /// The checks of a restored instance: inputs and start time finite; once initialised, the
+    /// model re-validated ([`RiserPlatform::check_restored`]: parameters within their bounds,
+    /// derived data as the parameters give it, state sized and finite), built from the
+    /// parameters and start time this instance holds, and its cached outputs finite. (Before
+    /// initialisation the parameters are checked at fmi2ExitInitializationMode as usual.)
+    fn check_restored(&self) -> Result<(), String> {
+        let i = &self.inp;
+        for (name, v) in [("winch.payout_rate", i.payout_rate), ("winch.payout", i.payout), ("winch.force", i.wire_force), ("start time", self.start_time)] {
+            if !v.is_finite() {
+                return Err(format!("'{name}' = {v} is not finite"));
+            }
+        }
+        let Some(m) = self.lazy.model() else { return Ok(()) };
+        m.check_restored().map_err(|e| match e {
+            RestoreError::Param(e) => param_message(&e),
+            RestoreError::State(s) => s,
+        })?;
+        let p = decode(&self.p, self.codes).map_err(|e| e.message)?;
+        if bincode::serialize(&p).ok() != bincode::serialize(m.params()).ok() || m.start_time().to_bits() != self.start_time.to_bits() {
+            return Err("the model's parameters or start time differ from the instance's".into());
+        }
+        let o = self.lazy.out();
+        if o.reals().iter().any(|v| !v.is_finite()) || o.endstop_contacts < 0 {
+            return Err("a cached output is not finite".into());
+        }
+        Ok(())
+    }
 }
 
 impl Physics for RiserPlatform {
@@ -201,10 +255,18 @@ fn decode(p: &Params, codes: Codes) -> ModelResult<Params> {
 /// A model built from the parameters as the host set them, in static equilibrium at `t_start`; a
 /// rejected parameter is named by its FMI variable.
 fn build(p: &Params, codes: Codes, t_start: f64) -> ModelResult<RiserPlatform> {
-    RiserPlatform::new(decode(p, codes)?, t_start).map_err(|e| {
-        let name = TABLE.variable_for_field(&e.field).unwrap_or(&e.field);
-        ModelError::new(format!("parameter '{}' is not valid: {}", name, e.reason))
-    })
+    RiserPlatform::new(decode(p, codes)?, t_start).map_err(|e| ModelError::new(param_message(&e)))
+}
+
+/// A parameter error as the user knows the parameter, by its FMI variable.
+fn param_message(e: &ParamError) -> String {
+    let name = TABLE.variable_for_field(&e.field).unwrap_or(&e.field);
+    format!("parameter '{}' is not valid: {}", name, e.reason)
+}
+
+/// A model field as the FMI variable that sets it (for messages).
+fn fmi_name(field: &'static str) -> &'static str {
+    TABLE.variable_for_field(field).unwrap_or(field)
 }
 
 impl fmi2::table::TableModel for RiserFmu {
@@ -270,7 +332,8 @@ impl Model for RiserFmu {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()> {
-        self.lazy.model_for_step(self.inp)?.step(t, h).map_err(|e| ModelError::new(e.to_string()))
+        // errors name parameters by their FMI variables (e.g. the sub-step budget: solver.dt_internal)
+        self.lazy.model_for_step(self.inp)?.step(t, h).map_err(|e| ModelError::new(e.describe(&fmi_name)))
     }
 }
 

@@ -768,6 +768,43 @@ impl Mooring {
     pub fn line_tensions(&self) -> Vec<(f64, f64)> {
         self.tensions.clone()
     }
+
+    /// Takes the solver state of `other` (warm starts, iteration counts, last tensions) and keeps
+    /// this spread's configuration (parameters, layout, line properties): with `other` a restored
+    /// copy, the two then agree exactly iff `other`'s configuration is this one. False (nothing
+    /// copied) if the line counts differ.
+    pub fn copy_solver_state_from(&mut self, other: &Mooring) -> bool {
+        if other.lines.len() != self.lines.len() || other.tensions.len() != self.tensions.len() {
+            return false;
+        }
+        for (a, b) in self.lines.iter_mut().zip(&other.lines) {
+            a.warm = b.warm;
+            a.iterations = b.iterations;
+            a.used_fallback = b.used_fallback;
+        }
+        self.tensions.clone_from(&other.tensions);
+        true
+    }
+
+    /// Checks the solver state of a restored spread: one warm start and tension per line, all
+    /// finite (a warm start that is not positive is ignored by the solver).
+    pub fn check_solver_state(&self) -> Result<(), String> {
+        if self.lines.len() != self.params.n_lines || self.tensions.len() != self.params.n_lines {
+            return Err(format!(
+                "{} mooring lines and {} tensions for n_lines = {}",
+                self.lines.len(),
+                self.tensions.len(),
+                self.params.n_lines
+            ));
+        }
+        for (i, (l, t)) in self.lines.iter().zip(&self.tensions).enumerate() {
+            let (h, v) = l.warm.unwrap_or((0.0, 0.0));
+            if !(h.is_finite() && v.is_finite() && t.0.is_finite() && t.1.is_finite()) {
+                return Err(format!("mooring line {i}: warm start ({h}, {v}) N, tension ({}, {}) N", t.0, t.1));
+            }
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

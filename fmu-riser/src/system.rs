@@ -31,7 +31,14 @@
 //!   ω_max; dt = 0.75·(2/ω_max)·(√(1 + ζ²) − ζ) with ζ the damping ratio of the stiffest node
 //!   (segment + wire + guide damping), unless `dt_internal` > 0. A communication step in which
 //!   the ring may reach the end stop uses the (smaller) bound that includes the end-stop spring
-//!   and damper. Each communication step is split into ⌈h/dt⌉ equal substeps.
+//!   and damper. The automatic step is also limited by the same bound across the line (bending,
+//!   flex joints, guide over the normal node mass), which only matters for short segments. Each
+//!   communication step is split into ⌈h/dt⌉ equal substeps.
+//! * Robustness: every parameter has a plausible range ([`Params::validate`]); the internal steps
+//!   in use must not fall below [`DT_INTERNAL_MIN`] ([`DT_CONTACT_MIN`] near contact); a
+//!   communication step whose estimated work exceeds [`STEP_WORK_BUDGET`] (a few seconds) is
+//!   refused before it starts ([`StepError::StepBudget`]); a model restored from bytes is
+//!   re-validated by [`RiserPlatform::check_restored`].
 
 use crate::current::Current;
 use crate::mooring::{Mooring, MooringParams};
@@ -239,23 +246,79 @@ pub enum StepError {
     InvalidStep { t: f64, h: f64 },
     Diverged { t: f64, what: String },
     Mooring { t: f64, message: String },
+    /// The communication step would need more work than [`STEP_WORK_BUDGET`] (refused before
+    /// any work; the state is unchanged).
+    StepBudget {
+        t: f64,
+        h: f64,
+        /// internal steps it would need, of `dt` each
+        n_sub: f64,
+        dt: f64,
+        /// the `dt_internal` parameter (0 = automatic)
+        dt_internal: f64,
+        /// estimated work and the budget, in point updates
+        work: f64,
+        budget: f64,
+    },
+}
+
+impl StepError {
+    /// The message, with the parameters it mentions named by `name` (the model's field name in,
+    /// e.g. the FMI variable name out; `Display` uses the field names).
+    pub fn describe(&self, name: &dyn Fn(&'static str) -> &'static str) -> String {
+        match self {
+            StepError::NonFiniteInput { name, value } => format!("input `{name}` = {value} is not finite; the step was not taken"),
+            StepError::InvalidStep { t, h } => format!("invalid step: t = {t}, h = {h} (need finite t and finite h > 0)"),
+            StepError::Diverged { t, what } => format!(
+                "the riser_platform state blew up near t = {t} s ({what}); the state was restored to the step start; \
+                 reduce {} or check the inputs",
+                name("dt_internal")
+            ),
+            StepError::Mooring { t, message } => format!("mooring failed at t = {t} s: {message}"),
+            StepError::StepBudget { t, h, n_sub, dt, dt_internal, work, budget } => {
+                let dti = name("dt_internal");
+                let origin = if *dt_internal > 0.0 {
+                    format!("{dti} = {dt_internal:e} s")
+                } else {
+                    format!("the automatic step, {dti} = 0")
+                };
+                format!(
+                    "the communication step h = {h} s at t = {t} s would need {n_sub} internal steps of {dt:e} s ({origin}), \
+                     an estimated {work:.3e} point updates, more than the budget of {budget:e} per communication step \
+                     (a few seconds of computing); the step was not taken and the state is unchanged: \
+                     use a shorter communication step{}",
+                    if *dt_internal > 0.0 { format!(" or a larger {dti}") } else { String::new() }
+                )
+            }
+        }
+    }
 }
 
 impl fmt::Display for StepError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StepError::NonFiniteInput { name, value } => write!(f, "input `{name}` = {value} is not finite; the step was not taken"),
-            StepError::InvalidStep { t, h } => write!(f, "invalid step: t = {t}, h = {h} (need finite t and finite h > 0)"),
-            StepError::Diverged { t, what } => write!(
-                f,
-                "the riser_platform state blew up near t = {t} s ({what}); the state was restored to the step start; \
-                 reduce dt_internal or check the inputs"
-            ),
-            StepError::Mooring { t, message } => write!(f, "mooring failed at t = {t} s: {message}"),
-        }
+        f.write_str(&self.describe(&|field| field))
     }
 }
 impl std::error::Error for StepError {}
+
+/// Why a restored (deserialised) model was refused by [`RiserPlatform::check_restored`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum RestoreError {
+    /// A parameter is out of its bounds (or the model cannot be built from the parameters).
+    Param(ParamError),
+    /// The state is inconsistent with the parameters, mis-sized or not finite.
+    State(String),
+}
+
+impl fmt::Display for RestoreError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RestoreError::Param(e) => write!(f, "{e}"),
+            RestoreError::State(s) => write!(f, "{s}"),
+        }
+    }
+}
+impl std::error::Error for RestoreError {}
 
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct Inputs {
@@ -287,6 +350,17 @@ pub struct Outputs {
     pub wave_elevation: f64,
     pub endstop_contacts: i32,
     pub disconnected: bool,
+}
+
+impl Outputs {
+    /// The real-valued outputs (for finiteness checks).
+    pub fn reals(&self) -> [f64; 18] {
+        [
+            self.winch_tension, self.winch_accel, self.winch_velocity, self.winch_payout, self.platform_surge, self.platform_heave,
+            self.platform_pitch, self.platform_accel_z, self.riser_top_tension, self.endstop_force, self.lmrp_x, self.lmrp_z,
+            self.lmrp_vz, self.lmrp_clearance, self.connector_force, self.ufj_angle, self.lfj_angle, self.wave_elevation,
+        ]
+    }
 }
 
 /// Fluid samples at two grid times.
@@ -424,88 +498,159 @@ fn perr(field: &str, reason: impl Into<String>) -> ParamError {
     ParamError { field: field.to_string(), reason: reason.into() }
 }
 
+/// Smallest internal step [s]: for `dt_internal` set by hand and for the automatic step away from
+/// end-stop contact. A 1 ms communication step (the default experiment step) then needs at most
+/// 10⁴ internal steps, within [`STEP_WORK_BUDGET`] even for the largest model (2001 nodes + 1000
+/// strips + keel ≈ 3·10³ points: 3·10⁷ point updates). The automatic step of the reference case
+/// is 3.9·10⁻⁴ s; with 2000 segments and E = 10¹² Pa it is ≈ 2·10⁻⁷ s.
+pub const DT_INTERNAL_MIN: f64 = 1e-7;
+/// Smallest internal step [s] near end-stop contact (the step above, reduced by the stiffer
+/// contact bound: ×0.87 in the reference case, ×0.06 with endstop.k = 10¹² N/m). Such steps are
+/// used only in communication steps that may see contact; a 1 ms one needs at most 10⁵ of them.
+pub const DT_CONTACT_MIN: f64 = 1e-8;
+/// Largest internal step [s] that may be set by hand: above this nothing is resolved (the
+/// axial riser modes are at ≈ 10³ rad/s, the automatic step is ~10⁻⁴ s). A hand-set step above
+/// the stability bound is not refused here; it blows up and the step is refused
+/// ([`StepError::Diverged`]).
+pub const DT_INTERNAL_MAX: f64 = 0.1;
+/// Work one communication step may take, in point updates (one node, strip or keel point through
+/// one force evaluation; one point × one wave component of a fluid sample; see
+/// [`RiserPlatform::step_work`]). Measured in release builds: ≈ 23 ns per point update in the
+/// force evaluation, ≈ 40 ns per point and wave component in the fluid sampling, so 10⁸ is 2–4 s
+/// of computing: a step that would take longer (a tiny internal step, a huge communication step)
+/// is refused up front with [`StepError::StepBudget`] instead of seeming to hang. A 1 ms step of
+/// any valid parameter set stays below it (see [`DT_INTERNAL_MIN`]); the reference case needs
+/// ≈ 130, a 10 s communication step ≈ 10⁶.
+pub const STEP_WORK_BUDGET: f64 = 1e8;
+/// Work of one mooring update per line, in the units of [`STEP_WORK_BUDGET`]: the stiffness by
+/// central differences plus the force at q, about 8 warm-started catenary solves of ≈ 0.3 µs.
+const MOORING_UPDATE_WORK_PER_LINE: f64 = 128.0;
+/// Largest wire strain at the start tension, tension_start / wire_ea (a steel wire rope breaks
+/// at 1–2 %; as for the mooring lines, 10 % is far beyond anything physical).
+pub const MAX_WIRE_STRAIN: f64 = 0.1;
+
+/// The bincode bytes of a value (as the FMU state stores it): exact, bit for bit, NaN payloads included.
+fn ser<T: Serialize>(x: &T) -> Vec<u8> {
+    bincode::serialize(x).expect("the model types serialise")
+}
+
+/// A bound for a message: plain for ordinary magnitudes, exponent form otherwise.
+fn num(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 impl Params {
-    /// Check every field; the error names the field and why.
+    /// Check every field; the error names the field and why. Besides finiteness, every parameter
+    /// has a physically plausible range: values far outside it (zero masses, 1e300 stiffnesses,
+    /// denormal steps) would make the explicit integration need an absurd number of internal steps
+    /// or blow up. The ranges are wide: the reference case sits well inside every one.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let positive: [(&str, f64); 28] = [
-            ("rho", self.rho),
-            ("g", self.g),
-            ("depth", self.depth),
-            ("riser_od", self.riser_od),
-            ("riser_wall", self.riser_wall),
-            ("riser_e", self.riser_e),
-            ("riser_density", self.riser_density),
-            ("lmrp_mass", self.lmrp_mass),
-            ("lmrp_height", self.lmrp_height),
-            ("spar_diameter", self.spar_diameter),
-            ("spar_draft", self.spar_draft),
-            ("spar_kyy", self.spar_kyy),
-            ("closed_length", self.closed_length),
-            ("stroke", self.stroke),
-            ("wire_ea", self.wire_ea),
-            ("tension_start", self.tension_start),
-            ("endstop_k", self.endstop_k),
-            ("guide_stiffness", self.guide_stiffness),
-            ("fluid_dt", self.fluid_dt),
-            ("mooring_dt", self.mooring_dt),
-            ("spar_freeboard", self.spar_freeboard),
-            ("wave_period", self.wave_period),
-            ("tp", self.tp),
-            ("gamma", self.gamma),
-            ("z_attachment", self.z_attachment),
-            ("ramp_duration", self.ramp_duration.max(1e-300)),
-            ("hs", self.hs.max(1e-300)),
-            ("wave_height", self.wave_height.max(1e-300)),
+        // (field, value, lower, upper, unit): lower < value ≤ upper
+        let positive: [(&str, f64, f64, &str); 17] = [
+            ("riser_od", self.riser_od, 5.0, "m"),
+            ("riser_wall", self.riser_wall, 1.0, "m"),
+            ("lmrp_height", self.lmrp_height, 100.0, "m"),
+            ("spar_diameter", self.spar_diameter, 200.0, "m"),
+            ("spar_draft", self.spar_draft, 1000.0, "m"),
+            ("spar_freeboard", self.spar_freeboard, 200.0, "m"),
+            ("spar_kyy", self.spar_kyy, 1000.0, "m"),
+            ("z_attachment", self.z_attachment, 1000.0, "m"),
+            ("closed_length", self.closed_length, 100.0, "m"),
+            ("stroke", self.stroke, 50.0, "m"),
+            ("tension_start", self.tension_start, 1e8, "N"),
+            ("endstop_k", self.endstop_k, 1e12, "N/m"),
+            ("guide_stiffness", self.guide_stiffness, 1e12, "N/m"),
+            ("gamma", self.gamma, 20.0, ""),
+            ("mooring.anchor_radius", self.mooring.anchor_radius, 1e5, "m"),
+            ("mooring.length", self.mooring.length, 1e5, "m"),
+            ("mooring.steel_density", self.mooring.steel_density, 25000.0, "kg/m3"),
         ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(perr(name, format!("= {v} must be finite and > 0")));
+        for (name, v, hi, unit) in positive {
+            if !(v.is_finite() && v > 0.0 && v <= hi) {
+                return Err(perr(name, format!("= {} must be finite, > 0 and ≤ {} {unit}", num(v), num(hi)).trim_end()));
             }
         }
-        let non_negative: [(&str, f64); 18] = [
-            ("riser_cd", self.riser_cd),
-            ("riser_ca", self.riser_ca),
-            ("riser_cd_axial", self.riser_cd_axial),
-            ("riser_damping_ratio", self.riser_damping_ratio),
-            ("lmrp_volume", self.lmrp_volume),
-            ("lmrp_ca", self.lmrp_ca),
-            ("lmrp_cda_vertical", self.lmrp_cda_vertical),
-            ("lmrp_cda_lateral", self.lmrp_cda_lateral),
-            ("ufj_stiffness", self.ufj_stiffness),
-            ("lfj_stiffness", self.lfj_stiffness),
-            ("spar_cd", self.spar_cd),
-            ("spar_ca", self.spar_ca),
-            ("spar_ca_end", self.spar_ca_end),
-            ("spar_cd_end", self.spar_cd_end),
-            ("spar_heave_damping", self.spar_heave_damping),
-            ("wire_damping", self.wire_damping),
-            ("endstop_d", self.endstop_d),
-            ("guide_damping", self.guide_damping),
+        // (field, value, lower, upper, unit): lower ≤ value ≤ upper
+        let ranges: [(&str, f64, f64, f64, &str); 45] = [
+            ("rho", self.rho, 500.0, 2000.0, "kg/m3"),
+            ("riser_density", self.riser_density, 100.0, 25000.0, "kg/m3"),
+            ("lmrp_mass", self.lmrp_mass, 100.0, 1e7, "kg"),
+            ("mooring.mass_per_length", self.mooring.mass_per_length, 0.1, 1e4, "kg/m"),
+            ("wave_height", self.wave_height, 0.0, 50.0, "m"),
+            ("hs", self.hs, 0.0, 30.0, "m"),
+            ("lmrp_volume", self.lmrp_volume, 0.0, 1e4, "m3"),
+            ("lmrp_cda_vertical", self.lmrp_cda_vertical, 0.0, 1e4, "m2"),
+            ("lmrp_cda_lateral", self.lmrp_cda_lateral, 0.0, 1e4, "m2"),
+            ("g", self.g, 1.0, 30.0, "m/s2"),
+            ("depth", self.depth, 1.0, 12000.0, "m"),
+            ("wave_period", self.wave_period, 0.5, 100.0, "s"),
+            ("tp", self.tp, 0.5, 100.0, "s"),
+            ("ramp_duration", self.ramp_duration, 0.0, 1e6, "s"),
+            ("current_surface", self.current_surface, -10.0, 10.0, "m/s"),
+            ("riser_e", self.riser_e, 1e9, 1e12, "Pa"),
+            ("riser_cd", self.riser_cd, 0.0, 10.0, ""),
+            ("riser_ca", self.riser_ca, 0.0, 10.0, ""),
+            ("riser_cd_axial", self.riser_cd_axial, 0.0, 10.0, ""),
+            ("riser_damping_ratio", self.riser_damping_ratio, 0.0, 1.0, ""),
+            ("lmrp_ca", self.lmrp_ca, 0.0, 10.0, ""),
+            ("ufj_stiffness", self.ufj_stiffness, 0.0, 1e10, "N.m/rad"),
+            ("lfj_stiffness", self.lfj_stiffness, 0.0, 1e10, "N.m/rad"),
+            ("spar_zg", self.spar_zg, -1000.0, 1000.0, "m"),
+            ("spar_cd", self.spar_cd, 0.0, 10.0, ""),
+            ("spar_ca", self.spar_ca, 0.0, 10.0, ""),
+            ("spar_ca_end", self.spar_ca_end, 0.0, 10.0, ""),
+            ("spar_cd_end", self.spar_cd_end, 0.0, 10.0, ""),
+            ("spar_heave_damping", self.spar_heave_damping, 0.0, 1.0, ""),
+            ("wire_ea", self.wire_ea, 1e5, 1e12, "N"),
+            ("wire_damping", self.wire_damping, 0.0, 1e8, "N.s/m"),
+            ("endstop_d", self.endstop_d, 0.0, 1e9, "N.s/m"),
+            ("guide_damping", self.guide_damping, 0.0, 1e8, "N.s/m"),
+            ("z_lfj", self.z_lfj, -12000.0, 1000.0, "m"),
+            ("z_top", self.z_top, -12000.0, 1000.0, "m"),
+            ("y0", self.y0, 0.0, 50.0, "m"),
+            ("fluid_dt", self.fluid_dt, 1e-3, 1.0, "s"),
+            ("mooring_dt", self.mooring_dt, 1e-3, 10.0, "s"),
+            ("mooring.ea", self.mooring.ea, 1e5, 1e12, "N"),
+            ("mooring.fairlead_radius", self.mooring.fairlead_radius, 0.0, 1000.0, "m"),
+            ("mooring.fairlead_z", self.mooring.fairlead_z, -12000.0, 1000.0, "m"),
+            ("mooring.azimuth0", self.mooring.azimuth0, -1000.0, 1000.0, "rad"),
+            ("wave_phase", self.wave_phase, -1e6, 1e6, "rad"),
+            ("ramp_start", self.ramp_start, -1e9, 1e9, "s"),
+            ("t_amb", self.t_amb, 0.0, 1000.0, "K"),
         ];
-        for (name, v) in non_negative {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(perr(name, format!("= {v} must be finite and ≥ 0")));
-            }
-        }
-        for (name, v) in [
-            ("wave_phase", self.wave_phase),
-            ("t_amb", self.t_amb),
-            ("ramp_start", self.ramp_start),
-            ("current_surface", self.current_surface),
-            ("z_lfj", self.z_lfj),
-            ("z_top", self.z_top),
-            ("spar_zg", self.spar_zg),
-            ("y0", self.y0),
-        ] {
-            if !v.is_finite() {
-                return Err(perr(name, format!("= {v} must be finite")));
+        for (name, v, lo, hi, unit) in ranges {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                return Err(perr(name, format!("= {} must be finite and lie in [{}, {}] {unit}", num(v), num(lo), num(hi)).trim_end()));
             }
         }
         if self.t_disconnect.is_nan() {
             return Err(perr("t_disconnect", "is NaN (use +inf for no timed disconnect)"));
         }
-        if !(self.dt_internal.is_finite() && self.dt_internal >= 0.0) {
-            return Err(perr("dt_internal", format!("= {} must be finite and ≥ 0 (0 = automatic)", self.dt_internal)));
+        if !(self.dt_internal == 0.0 || (self.dt_internal >= DT_INTERNAL_MIN && self.dt_internal <= DT_INTERNAL_MAX)) {
+            return Err(perr(
+                "dt_internal",
+                format!(
+                    "= {:e} s must be 0 (automatic from the stability bound) or lie in [{:e}, {}] s",
+                    self.dt_internal, DT_INTERNAL_MIN, DT_INTERNAL_MAX
+                ),
+            ));
+        }
+        if self.tension_start / self.wire_ea > MAX_WIRE_STRAIN {
+            return Err(perr(
+                "wire_ea",
+                format!(
+                    "= {} N stretches the wire by {:.1} % at tension_start = {} N; it must be at least {} N (strain ≤ {} %)",
+                    self.wire_ea,
+                    100.0 * self.tension_start / self.wire_ea,
+                    self.tension_start,
+                    self.tension_start / MAX_WIRE_STRAIN,
+                    100.0 * MAX_WIRE_STRAIN
+                ),
+            ));
         }
         if 2.0 * self.riser_wall >= self.riser_od {
             return Err(perr("riser_wall", format!("= {} m must be less than half the outer diameter {} m", self.riser_wall, self.riser_od)));
@@ -515,6 +660,9 @@ impl Params {
         }
         if !(1..=1000).contains(&self.spar_strips) {
             return Err(perr("spar_strips", format!("= {} must lie in [1, 1000]", self.spar_strips)));
+        }
+        if !(1..=64).contains(&self.mooring.n_lines) {
+            return Err(perr("mooring.n_lines", format!("= {} must lie in [1, 64]", self.mooring.n_lines)));
         }
         if self.sea == SeaKind::Jonswap && !(1..=5000).contains(&self.n_components) {
             return Err(perr("n_components", format!("= {} must lie in [1, 5000]", self.n_components)));
@@ -679,8 +827,68 @@ impl RiserPlatform {
         let w = w2max.sqrt();
         SAFETY * 2.0 / w * ((1.0 + zeta * zeta).sqrt() - zeta)
         };
-        let dt_auto = dt_bound(false);
+        // The same bound across the line: bending (rotational node springs, a segment-angle
+        // stencil (1/l_a, −1/l_a − 1/l_b, 1/l_b)), the flex joints on the end segments and the ring
+        // guide, over the normal node mass (steel + internal water + added mass). For a (nearly)
+        // straight line the axial springs act along it and these across it, so each bound applies
+        // by itself. Bending only matters for short segments, l ≲ 2 radii of gyration (more than
+        // ≈ 300 segments of the reference pipe; with the axial bound alone 600 segments blew up).
+        let dt_across = {
+            let mut w2max: f64 = 0.0;
+            for i in 0..=n {
+                let mut k = 0.0;
+                for j in i.saturating_sub(1)..=(i + 1).min(n) {
+                    if j == 0 || j == n {
+                        continue; // no bending spring at the end nodes
+                    }
+                    let (a, b) = (1.0 / line.l0[j - 1], 1.0 / line.l0[j]);
+                    let v = if i + 1 == j { a } else if i == j { a + b } else { b };
+                    k += line.kb[j] * v * 2.0 * (a + b);
+                }
+                if i <= 1 {
+                    k += p.ufj_stiffness * 2.0 / (line.l0[0] * line.l0[0]);
+                }
+                if i + 1 >= n {
+                    k += p.lfj_stiffness * 2.0 / (line.l0[n - 1] * line.l0[n - 1]);
+                }
+                if i == 0 {
+                    k += p.guide_stiffness;
+                }
+                let mut m = line.m_s[i] + line.m_a[i];
+                if i == n {
+                    m += p.lmrp_mass;
+                }
+                w2max = w2max.max(k / m);
+            }
+            SAFETY * 2.0 / w2max.sqrt()
+        };
+        // (min: where the axial bound is the smaller one, as in the reference case, it is used
+        // bit for bit)
+        let dt_auto = dt_bound(false).min(dt_across);
         let dt_contact_auto = dt_bound(true).min(dt_auto);
+        // The internal steps in use (see `dt_internal`, `dt_internal_contact`) must be finite and
+        // not below DT_INTERNAL_MIN (DT_CONTACT_MIN near contact), so that a 1 ms communication
+        // step stays within the work budget; a stiffer or lighter combination than the parameter
+        // ranges allow one by one is refused here rather than at the first step.
+        let dt_free = if p.dt_internal > 0.0 { p.dt_internal } else { dt_auto };
+        let steps = [(dt_free, DT_INTERNAL_MIN, "away from end-stop contact"), (dt_free * (dt_contact_auto / dt_auto), DT_CONTACT_MIN, "near end-stop contact")];
+        for (dt, dt_min, what) in steps {
+            if !(dt.is_finite() && dt >= dt_min) {
+                let origin = if p.dt_internal > 0.0 {
+                    format!("dt_internal = {:e} s scaled by the end-stop contact bound", p.dt_internal)
+                } else {
+                    "automatic: the explicit stability bound of the stiffest riser node (axial and bending stiffness of the segments, wire, guide and end-stop springs and dampers over the node masses)".to_string()
+                };
+                return Err(perr(
+                    "dt_internal",
+                    format!(
+                        "the internal step {what}, {} s ({origin}), is below the smallest allowed {dt_min:e} s: \
+                         the riser is too stiff, too light or too finely divided for explicit integration",
+                        num(dt)
+                    ),
+                ));
+            }
+        }
 
         let s = State {
             t: t_start,
@@ -754,6 +962,10 @@ impl RiserPlatform {
 
     pub fn params(&self) -> &Params {
         &self.p
+    }
+    /// The start time the statics were solved at.
+    pub fn start_time(&self) -> f64 {
+        self.t_start
     }
     pub fn hull_mass(&self) -> f64 {
         self.hull_mass
@@ -1044,6 +1256,101 @@ impl RiserPlatform {
         Ok(())
     }
 
+    /// Re-validates a model restored from bytes (an FMU state from fmi2DeSerializeFMUstate, which
+    /// may have been corrupted on the way): the parameters within their bounds; everything derived
+    /// from them (riser line, hull, mooring layout, waves, current, internal steps, masses) bit for
+    /// bit what [`RiserPlatform::new`] builds from them; the dynamic state sized for the line, the
+    /// hull strips and the mooring lines, finite, and within the bounds `step` enforces after every
+    /// step. Costs one [`RiserPlatform::new`] (≈ 40 µs for the reference case).
+    pub fn check_restored(&self) -> Result<(), RestoreError> {
+        let mut fresh = RiserPlatform::new(self.p.clone(), self.t_start).map_err(RestoreError::Param)?;
+        self.check_state().map_err(RestoreError::State)?;
+        // the derived quantities: the fresh model with this one's dynamic state must serialise to
+        // the very same bytes
+        fresh.s = self.s.clone();
+        fresh.inputs = self.inputs;
+        fresh.payout_base = self.payout_base;
+        fresh.t_comm = self.t_comm;
+        if !fresh.mooring.copy_solver_state_from(&self.mooring) {
+            return Err(RestoreError::State("the number of mooring lines differs from mooring.n_lines".into()));
+        }
+        if ser(&fresh) != ser(self) {
+            let parts = [
+                ("riser line", ser(&fresh.line), ser(&self.line)),
+                ("hull", ser(&fresh.spar), ser(&self.spar)),
+                ("mooring", ser(&fresh.mooring), ser(&self.mooring)),
+                ("waves", ser(&fresh.waves), ser(&self.waves)),
+                ("current", ser(&fresh.current), ser(&self.current)),
+                ("ramp", ser(&fresh.ramp), ser(&self.ramp)),
+            ];
+            let what = parts.iter().find(|(_, a, b)| a != b).map_or("internal step, mass or wire length", |p| p.0);
+            return Err(RestoreError::State(format!("the restored state does not match its parameters: the {what} differs from what they give")));
+        }
+        Ok(())
+    }
+
+    /// The dynamic state of a restored model: sizes, finiteness, and the bounds of `check_finite`.
+    fn check_state(&self) -> Result<(), String> {
+        let n = self.line.n;
+        let ns = self.spar.strip_z.len();
+        let s = &self.s;
+        if n != self.p.n_segments || ns != self.p.spar_strips {
+            return Err(format!("{n} riser segments and {ns} hull strips for n_segments = {}, spar_strips = {}", self.p.n_segments, self.p.spar_strips));
+        }
+        let sizes = [
+            ("node positions", s.pos.len(), n + 1),
+            ("node velocities", s.vel.len(), n + 1),
+            ("node accelerations", s.acc.len(), n + 1),
+            ("fluid samples at the nodes", s.fluid.nodes[0].len(), n + 1),
+            ("fluid samples at the nodes", s.fluid.nodes[1].len(), n + 1),
+            ("fluid samples on the hull", s.fluid.strips[0].len(), ns),
+            ("fluid samples on the hull", s.fluid.strips[1].len(), ns),
+        ];
+        for (what, len, want) in sizes {
+            if len != want {
+                return Err(format!("{len} {what}, expected {want}"));
+            }
+        }
+        let o = &s.out;
+        let fp = |f: &FluidPoint| [f.u, f.w, f.du, f.dw];
+        let scalars = [
+            ("time", s.t),
+            ("payout", s.payout),
+            ("mooring work", s.mooring_work),
+            ("attachment–ring distance", s.dist),
+            ("wire force used", s.wire_force_used),
+            ("payout base", self.payout_base),
+            ("communication time", self.t_comm),
+            ("payout rate input", self.inputs.payout_rate),
+            ("payout input", self.inputs.payout),
+            ("wire force input", self.inputs.wire_force),
+            ("keel pressure sample", s.fluid.p_keel[0]),
+            ("keel pressure sample", s.fluid.p_keel[1]),
+        ];
+        for (what, v) in scalars {
+            if !v.is_finite() {
+                return Err(format!("{what} = {v}"));
+            }
+        }
+        let groups: [(&str, Vec<f64>); 5] = [
+            ("node positions, velocities, accelerations", s.pos.iter().chain(&s.vel).chain(&s.acc).flatten().copied().collect()),
+            ("platform coordinates, rates, accelerations", s.q.iter().chain(&s.qd).chain(&s.qdd).chain(&s.f_moor).copied().collect()),
+            ("fluid samples", s.fluid.nodes.iter().chain(&s.fluid.strips).flatten().chain(&s.fluid.keel).flat_map(fp).collect()),
+            ("mooring linearisation", s.moor.q0.iter().chain(&s.moor.f0).chain(s.moor.jac.iter().flatten()).copied().collect()),
+            ("outputs", o.reals().to_vec()),
+        ];
+        for (what, vals) in &groups {
+            if let Some(v) = vals.iter().find(|v| !v.is_finite()) {
+                return Err(format!("{what}: {v}"));
+            }
+        }
+        if s.contacts.count < 0 || o.endstop_contacts < 0 {
+            return Err(format!("negative end-stop contact count {}", s.contacts.count.min(o.endstop_contacts)));
+        }
+        self.mooring.check_solver_state()?;
+        self.check_finite()
+    }
+
     /// Advance from the communication point t (trusted as the current time) to t + h.
     /// A non-finite input or step size, or a blown-up state, returns Err with the state unchanged.
     pub fn step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
@@ -1068,6 +1375,22 @@ impl RiserPlatform {
         r
     }
 
+    /// Estimated work of a communication step of length `h` split into `n_sub` internal steps, in
+    /// point updates (the unit of [`STEP_WORK_BUDGET`]): every internal step evaluates the forces
+    /// on all nodes, hull strips and the keel; a fluid sample (≤ 2 per internal step, or one per
+    /// `fluid_dt` when that is longer) evaluates every wave component at each of those points; a
+    /// mooring update (≤ 1 per internal step or per `mooring_dt`) solves every line a few times.
+    pub fn step_work(&self, h: f64, n_sub: f64) -> f64 {
+        let points = (self.line.n + 1 + self.spar.strip_z.len() + 1) as f64;
+        let mut work = n_sub * points;
+        if self.fluid_active {
+            let samples = (2.0 * (n_sub + 1.0)).min(h / self.p.fluid_dt + 3.0);
+            work += samples * points * self.waves.components.len().max(1) as f64;
+        }
+        let updates = (n_sub + 1.0).min(h / self.p.mooring_dt + 2.0);
+        work + updates * MOORING_UPDATE_WORK_PER_LINE * self.p.mooring.n_lines as f64
+    }
+
     fn step_inner(&mut self, t: f64, h: f64) -> Result<(), StepError> {
         // the end-stop contact is stiffer: use its step when the ring may reach the stop within
         // this communication step (twice the distance covered at the present rate and
@@ -1076,7 +1399,22 @@ impl RiserPlatform {
         let reach = 2.0 * (self.s.out.winch_velocity.abs() * h + 0.5 * self.s.out.winch_accel.abs() * h * h) + 1e-3;
         let near = self.s.contacts.in_contact || gap < reach;
         let dt_max = if near { self.dt_internal_contact() } else { self.dt_internal() };
-        let n_sub = ((h / dt_max) - 1e-9).ceil().max(1.0) as usize;
+        // The sub-step budget: the number of internal steps is known here, so a step that would
+        // take too long is refused before any work (in f64: h/dt may exceed usize or be +inf).
+        let n_sub_f = ((h / dt_max) - 1e-9).ceil().max(1.0);
+        let work = self.step_work(h, n_sub_f);
+        if !(work <= STEP_WORK_BUDGET) {
+            return Err(StepError::StepBudget {
+                t,
+                h,
+                n_sub: n_sub_f,
+                dt: h / n_sub_f,
+                dt_internal: self.p.dt_internal,
+                work,
+                budget: STEP_WORK_BUDGET,
+            });
+        }
+        let n_sub = n_sub_f as usize;
         let dt = h / n_sub as f64;
         let n = self.line.n;
         self.s.t = t;
@@ -1624,5 +1962,176 @@ mod tests {
         run(&mut b, 0.3, 0.001, 2000, Some(&mut tb), |_, _| {});
         assert!(a.outputs().disconnected);
         assert_eq!(bincode::serialize(&a).unwrap(), bincode::serialize(&b).unwrap());
+    }
+
+    /// The sub-step budget (fuzzing finding: fmi2DoStep never returned with dt_internal = 1e-12):
+    /// a communication step that would need more work than STEP_WORK_BUDGET is refused at once,
+    /// before any work, with the numbers in the message and the state unchanged.
+    #[test]
+    fn step_budget_refuses_long_steps_before_any_work() {
+        let mut p = Params::default();
+        p.dt_internal = DT_INTERNAL_MIN;
+        let mut m = RiserPlatform::new(p, 0.0).unwrap();
+        m.step(0.0, 1e-3).unwrap();
+        let before = bincode_like(&m);
+        let t0 = std::time::Instant::now();
+        let r = m.step(1e-3, 100.0);
+        assert!(t0.elapsed().as_secs_f64() < 0.5, "{:?}", t0.elapsed());
+        match &r {
+            Err(StepError::StepBudget { n_sub, dt, work, budget, .. }) => {
+                assert_eq!((*n_sub, *dt, *budget), (1e9, 1e-7, STEP_WORK_BUDGET));
+                assert!(*work > *budget);
+            }
+            other => panic!("{other:?}"),
+        }
+        let msg = r.unwrap_err().to_string();
+        assert!(msg.contains("dt_internal = 1e-7 s") && msg.contains("1000000000 internal steps"), "{msg}");
+        assert_eq!(before, bincode_like(&m));
+        m.step(1e-3, 1e-3).unwrap();
+        // the reference case: a 1 ms step is ~10² point updates, a 10 s step ~10⁶
+        let m = RiserPlatform::new(Params::default(), 0.0).unwrap();
+        let w = |h: f64| m.step_work(h, ((h / m.dt_internal()) - 1e-9).ceil().max(1.0));
+        assert!(w(1e-3) < 1e3 && w(10.0) < 2e6, "{} {}", w(1e-3), w(10.0));
+    }
+
+    /// Every parameter has a plausible range: zero, negative, 1e300, denormal or NaN values that
+    /// would make the explicit integration need absurdly many internal steps or blow up are
+    /// refused, naming the field. The reference case and the edges of the ranges pass.
+    #[test]
+    fn absurd_parameters_are_rejected() {
+        type Set = fn(&mut Params, f64);
+        let cases: &[(&str, Set, &[f64])] = &[
+            ("riser_e", |p, v| p.riser_e = v, &[1e300, 1e13, 1e8, 0.0, -207e9, f64::NAN]),
+            ("wire_ea", |p, v| p.wire_ea = v, &[1e300, 1e13, 1e4, 0.0, 1e6]), // 1e6: 37 % strain at the start
+            ("dt_internal", |p, v| p.dt_internal = v, &[5e-324, 1e-12, 1e-8, -1e-3, 0.2, 1e300, f64::NAN]),
+            ("guide_stiffness", |p, v| p.guide_stiffness = v, &[1e300, 0.0]),
+            ("endstop_k", |p, v| p.endstop_k = v, &[1e300, 0.0]),
+            ("riser_damping_ratio", |p, v| p.riser_damping_ratio = v, &[1e300, 1.5, -0.1]),
+            ("wire_damping", |p, v| p.wire_damping = v, &[1e300, -1.0]),
+            ("guide_damping", |p, v| p.guide_damping = v, &[1e300]),
+            ("endstop_d", |p, v| p.endstop_d = v, &[1e300]),
+            ("riser_density", |p, v| p.riser_density = v, &[1e-300, 0.0, 1e300]),
+            ("lmrp_mass", |p, v| p.lmrp_mass = v, &[1e-300, 1e300]),
+            ("fluid_dt", |p, v| p.fluid_dt = v, &[1e-300, 1e-6, 1e300]),
+            ("mooring_dt", |p, v| p.mooring_dt = v, &[1e-300, 1e300]),
+            ("mooring.ea", |p, v| p.mooring.ea = v, &[1e300, 0.0]),
+            ("mooring.mass_per_length", |p, v| p.mooring.mass_per_length = v, &[1e-300, 1e300]),
+            ("ufj_stiffness", |p, v| p.ufj_stiffness = v, &[1e300]),
+            ("rho", |p, v| p.rho = v, &[0.0, 1e300]),
+            ("g", |p, v| p.g = v, &[1e-300, 1e300]),
+            ("depth", |p, v| p.depth = v, &[1e300]),
+            ("wave_period", |p, v| p.wave_period = v, &[1e-300, 1e300]),
+            ("wave_height", |p, v| p.wave_height = v, &[1e300, -1.0, f64::NAN]),
+            ("hs", |p, v| p.hs = v, &[1e300, f64::NAN]),
+            ("current_surface", |p, v| p.current_surface = v, &[1e300]),
+            ("spar_heave_damping", |p, v| p.spar_heave_damping = v, &[1e300]),
+            ("spar_kyy", |p, v| p.spar_kyy = v, &[1e300, 0.0]),
+            ("tension_start", |p, v| p.tension_start = v, &[1e300]),
+        ];
+        for (field, set, values) in cases {
+            for &v in values.iter() {
+                let mut p = Params::default();
+                set(&mut p, v);
+                match p.validate() {
+                    Err(e) => assert_eq!(e.field, *field, "{field} = {v:e}: {e}"),
+                    Ok(()) => panic!("{field} = {v:e} accepted"),
+                }
+            }
+        }
+        // the edges pass
+        let mut p = Params::default();
+        p.riser_e = 1e12;
+        p.wire_ea = 1e12;
+        p.dt_internal = DT_INTERNAL_MAX;
+        p.fluid_dt = 1e-3;
+        assert!(p.validate().is_ok());
+        p.dt_internal = DT_INTERNAL_MIN;
+        assert!(RiserPlatform::new(p, 0.0).is_ok());
+        // within the ranges one by one, but together too stiff for explicit integration: refused
+        // by the check of the internal step it gives
+        let mut p = Params::default();
+        p.n_segments = 2000;
+        p.riser_e = 1e12;
+        p.riser_density = 100.0;
+        let e = RiserPlatform::new(p, 0.0).unwrap_err();
+        assert_eq!(e.field, "dt_internal", "{e}");
+        assert!(e.reason.contains("below the smallest allowed"), "{e}");
+    }
+
+    /// Short segments (≳ 400 for the reference pipe) are stiffer in bending than axially, and the
+    /// automatic step from the axial bound alone blew up (1000 segments: at the second 1 ms step).
+    /// The automatic step now also bounds the bending (transverse) frequency; in the reference
+    /// case the axial bound is the smaller one and is used unchanged.
+    #[test]
+    fn many_segments_stay_stable_with_the_automatic_step() {
+        let mut p = Params::default();
+        p.n_segments = 1000;
+        let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
+        let mut tens = SpringTensioner::new(p.tension_start, p.y0);
+        run(&mut m, 0.0, 1e-3, 30, Some(&mut tens), |_, _| {});
+        assert!((m.outputs().winch_tension / p.tension_start - 1.0).abs() < 1e-3);
+        assert!(m.dt_internal() < 5e-6, "{}", m.dt_internal()); // the axial bound alone: 1.2e-5 s
+    }
+
+    /// FMU states restored from bytes are re-validated (fuzzing finding: one flipped bit in a
+    /// deserialised state made the internal step tiny and the next step never returned). Real
+    /// states pass at any point of a run (waves, current, disconnect, end-stop contact, both
+    /// couplings); corrupted parameters, derived data or state are refused.
+    #[test]
+    fn restored_states_are_checked() {
+        let mut cases = Vec::new();
+        let mut p = Params::default();
+        p.sea = SeaKind::Regular;
+        p.t_disconnect = 0.3;
+        cases.push(p);
+        let mut p = Params::default();
+        p.sea = SeaKind::Jonswap;
+        p.n_components = 20;
+        p.current_surface = 0.25;
+        p.ramp_duration = 0.5;
+        p.ramp_start = 0.0;
+        cases.push(p);
+        let mut p = Params::default();
+        p.coupling = CouplingMode::Force;
+        p.payout_mode = PayoutMode::DriftFree;
+        cases.push(p);
+        for p in cases {
+            let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
+            let mut tens = SpringTensioner::new(p.tension_start, p.y0);
+            for k in 0..6 {
+                let b = bincode::serialize(&m).unwrap();
+                let r: RiserPlatform = bincode::deserialize(&b).unwrap();
+                r.check_restored().unwrap_or_else(|e| panic!("{:?} after {} steps: {e}", p.sea, 200 * k));
+                run(&mut m, 0.2 * k as f64, 1e-3, 200, Some(&mut tens), |_, _| {});
+            }
+        }
+        let p = Params::default();
+        let mut m = RiserPlatform::new(p.clone(), 0.0).unwrap();
+        m.step(0.0, 1e-3).unwrap();
+        type Corrupt = fn(&mut RiserPlatform);
+        let corrupt: &[(&str, Corrupt)] = &[
+            ("dt_auto", |m| m.dt_auto = 1e-150),
+            ("dt_contact_auto", |m| m.dt_contact_auto = f64::NAN),
+            ("p.dt_internal", |m| m.p.dt_internal = 5e-324),
+            ("p.riser_e", |m| m.p.riser_e = 1e300),
+            ("line.ea", |m| m.line.ea *= 1.0 + f64::EPSILON),
+            ("line.l0", |m| {
+                m.line.l0.pop();
+            }),
+            ("spar.m_inv", |m| m.spar.m_inv[0][0] = 1e300),
+            ("s.pos", |m| m.s.pos.push([0.0, 0.0])),
+            ("s.vel", |m| m.s.vel[3][1] = f64::NAN),
+            ("s.q", |m| m.s.q[1] = 1e300),
+            ("s.fluid", |m| m.s.fluid.strips[1].clear()),
+            ("s.moor.jac", |m| m.s.moor.jac[2][2] = f64::INFINITY),
+            ("inputs", |m| m.inputs.payout_rate = f64::NAN),
+            ("t_start", |m| m.t_start = f64::NAN),
+        ];
+        for (what, f) in corrupt {
+            let mut r = m.clone();
+            f(&mut r);
+            let r: RiserPlatform = bincode::deserialize(&bincode::serialize(&r).unwrap()).unwrap();
+            assert!(r.check_restored().is_err(), "corrupted {what} accepted");
+        }
     }
 }

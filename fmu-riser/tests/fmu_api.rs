@@ -88,3 +88,207 @@ fn calculated_parameters_and_state_round_trip() {
     assert_eq!((f.get("winch.tension"), f.get("platform.heave"), f.get("riser.top_tension")), a);
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, fmi2OK);
 }
+
+// ---- Regression tests for fuzzing findings: fmi2DoStep never returned. Each test runs under a
+// watchdog, so that a hang fails the test binary instead of stalling it.
+
+/// Aborts the test process if the guard is still alive after `secs` seconds.
+struct Watchdog(Option<std::sync::mpsc::Sender<()>>);
+
+impl Watchdog {
+    fn new(name: &'static str, secs: u64) -> Watchdog {
+        let (tx, rx) = std::sync::mpsc::channel::<()>();
+        std::thread::spawn(move || {
+            if let Err(std::sync::mpsc::RecvTimeoutError::Timeout) = rx.recv_timeout(std::time::Duration::from_secs(secs)) {
+                // straight to stderr: the test harness captures eprintln! and would lose it
+                use std::io::Write;
+                let _ = writeln!(std::io::stderr(), "{name}: still running after {secs} s: the FMU hangs");
+                std::process::abort();
+            }
+        });
+        Watchdog(Some(tx))
+    }
+}
+
+impl Drop for Watchdog {
+    fn drop(&mut self) {
+        if let Some(tx) = self.0.take() {
+            let _ = tx.send(());
+        }
+    }
+}
+
+impl Fmu {
+    fn step(&self, t: f64, h: f64) -> fmi2Status {
+        unsafe { fmi2DoStep(self.0, t, h, 1) }
+    }
+    fn get_state(&self, s: &mut fmi2FMUstate) {
+        assert_eq!(unsafe { fmi2GetFMUstate(self.0, s) }, fmi2OK, "{}", self.msg());
+    }
+    fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
+        let mut n = 0usize;
+        assert_eq!(unsafe { fmi2SerializedFMUstateSize(self.0, s, &mut n) }, fmi2OK, "{}", self.msg());
+        let mut b = vec![0u8; n];
+        assert_eq!(unsafe { fmi2SerializeFMUstate(self.0, s, b.as_mut_ptr() as *mut fmi2Byte, n) }, fmi2OK, "{}", self.msg());
+        b
+    }
+    fn deserialize(&self, b: &[u8], s: &mut fmi2FMUstate) -> fmi2Status {
+        unsafe { fmi2DeSerializeFMUstate(self.0, b.as_ptr() as *const fmi2Byte, b.len(), s) }
+    }
+    fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
+        unsafe { fmi2SetFMUstate(self.0, s) }
+    }
+}
+
+/// `solver.dt_internal` = 5e-324 or 1e-12 made a 1 ms communication step need 1e9 … 2e320
+/// internal steps (`cosim run --set riser.solver.dt_internal=1e-12` never finished). Such values
+/// are now refused at fmi2ExitInitializationMode, naming the variable; and with the smallest
+/// allowed internal step, a communication step that would need more internal steps than the
+/// budget fails at once with fmi2Error, naming `solver.dt_internal` and the numbers, and the state
+/// is kept.
+#[test]
+fn tiny_dt_internal_is_rejected_not_hang() {
+    let _w = Watchdog::new("tiny_dt_internal_is_rejected_not_hang", 60);
+    for dt in [5e-324, 1e-300, 1e-12, 1e-9] {
+        let f = Fmu::new();
+        assert_eq!(f.set("solver.dt_internal", dt), fmi2OK);
+        let (st, msg) = (f.init(), f.msg());
+        // whatever the initialisation said, a step must return (here the old code hung)
+        let _ = f.step(-8.0, 1e-3);
+        assert_eq!(st, fmi2Error, "solver.dt_internal = {dt:e} accepted");
+        assert!(msg.contains("'solver.dt_internal'"), "{msg}");
+        eprintln!("{msg}");
+    }
+    // The smallest allowed internal step: a 1 ms step is fine, a 100 s step (1e9 internal steps)
+    // exceeds the budget and is refused before any work; the state is unchanged afterwards.
+    let f = Fmu::new();
+    assert_eq!(f.set("solver.dt_internal", 1e-7), fmi2OK);
+    assert_eq!(f.init(), fmi2OK, "{}", f.msg());
+    assert_eq!(f.step(-8.0, 1e-3), fmi2OK, "{}", f.msg());
+    let mut s: fmi2FMUstate = std::ptr::null_mut();
+    f.get_state(&mut s);
+    let before = f.get("riser.top_tension");
+    let t0 = std::time::Instant::now();
+    assert_eq!(f.step(-8.0 + 1e-3, 100.0), fmi2Error);
+    assert!(t0.elapsed().as_secs_f64() < 1.0, "the refused step took {:?}", t0.elapsed());
+    let m = f.msg();
+    eprintln!("{m}");
+    assert!(m.contains("solver.dt_internal") && m.contains("1000000000") && m.contains("1e-7"), "{m}");
+    assert_eq!(f.set_state(s), fmi2OK, "{}", f.msg());
+    assert_eq!(f.get("riser.top_tension"), before);
+    assert_eq!(f.step(-8.0 + 1e-3, 1e-3), fmi2OK, "{}", f.msg());
+    assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, fmi2OK);
+}
+
+/// `riser.E` or `winch.EA` = 1e300 made the automatic internal step ~1e-148 s. Stiffness
+/// parameters now have physically plausible ranges, checked at initialisation and naming the
+/// variable; so do the other parameters that set the internal step or the cost of a step.
+#[test]
+fn huge_stiffness_is_rejected_not_hang() {
+    let _w = Watchdog::new("huge_stiffness_is_rejected_not_hang", 60);
+    for (name, v) in [
+        ("riser.E", 1e300),
+        ("riser.E", 1e13),
+        ("riser.E", 1e3),
+        ("winch.EA", 1e300),
+        ("winch.EA", 1e14),
+        ("winch.EA", 1.0),
+        ("guide.stiffness", 1e300),
+        ("endstop.k", 1e300),
+        ("guide.damping", 1e300),
+        ("winch.damping", 1e300),
+        ("riser.damping_ratio", 1e300),
+        ("riser.density", 1e-300),
+        ("lmrp.mass", 1e-300),
+        ("mooring.EA", 1e300),
+        ("solver.fluid_dt", 1e-300),
+        ("solver.dt_internal", 1e300),
+    ] {
+        let f = Fmu::new();
+        assert_eq!(f.set(name, v), fmi2OK);
+        let (st, msg) = (f.init(), f.msg());
+        let _ = f.step(-8.0, 1e-3); // must return whatever the initialisation said
+        assert_eq!(st, fmi2Error, "{name} = {v:e} accepted");
+        assert!(msg.contains(&format!("'{name}'")), "message for {name} = {v:e} does not name it: {msg}");
+        eprintln!("{msg}");
+    }
+}
+
+/// One flipped bit in a serialized FMU state (fmi2DeSerializeFMUstate re-checked nothing) could
+/// make the restored internal step tiny or a stiffness huge, and the next fmi2DoStep never
+/// returned. The restored state is now re-validated; whatever the flip, fmi2DeSerializeFMUstate
+/// either refuses the bytes (fmi2Error, the slot and the instance keep their previous state) or
+/// the next fmi2DoStep returns promptly with OK or an error.
+#[test]
+fn flipped_bit_in_serialized_state_is_rejected_not_hang() {
+    let _w = Watchdog::new("flipped_bit_in_serialized_state_is_rejected_not_hang", 300);
+    let f = Fmu::new();
+    // regular waves, so that the fluid samples are part of the state
+    let r = TABLE.integer_vr("waves.kind").unwrap();
+    assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &1) }, fmi2OK);
+    assert_eq!(f.init(), fmi2OK, "{}", f.msg());
+    let h = 1e-3;
+    let mut t = -8.0;
+    for _ in 0..5 {
+        assert_eq!(f.step(t, h), fmi2OK, "{}", f.msg());
+        t += h;
+    }
+    let dt_used = f.get("solver.dt_used");
+    let mut s: fmi2FMUstate = std::ptr::null_mut();
+    f.get_state(&mut s);
+    let good = f.serialize(s);
+    // The unmodified bytes restore exactly.
+    let mut r: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(f.deserialize(&good, &mut r), fmi2OK, "{}", f.msg());
+    assert_eq!(f.serialize(r), good);
+
+    // The flips that hung before: exponent bits of the stored internal step (tiny), of
+    // riser.E and winch.EA (huge or tiny) and of solver.dt_internal = 0 (a denormal or huge step).
+    let mut flips: Vec<(usize, u8)> = Vec::new();
+    for v in [dt_used, 207e9, 1e8] {
+        let pat = v.to_le_bytes();
+        let hits: Vec<usize> = good.windows(8).enumerate().filter(|(_, w)| *w == pat).map(|(k, _)| k).collect();
+        assert!(!hits.is_empty(), "{v:e} not found in the serialized state");
+        for k in hits {
+            for bit in 52..63usize {
+                flips.push((k + bit / 8, 1 << (bit % 8)));
+            }
+        }
+    }
+    // then every byte of the state, one bit each (rotating through the bit positions)
+    for k in 0..good.len() {
+        flips.push((k, 1 << (k % 8)));
+    }
+    let (mut refused, mut stepped_ok, mut step_err) = (0, 0, 0);
+    for (k, mask) in flips {
+        let mut b = good.clone();
+        b[k] ^= mask;
+        let st = f.deserialize(&b, &mut r);
+        if st != fmi2OK {
+            refused += 1;
+            // the slot still holds the previous (good) state
+            assert_eq!(f.serialize(r), good, "a refused deserialisation changed the slot (byte {k})");
+            continue;
+        }
+        // restore the flipped state in the instance and step: must return promptly
+        if f.set_state(r) != fmi2OK {
+            refused += 1;
+        } else {
+            let t0 = std::time::Instant::now();
+            if f.step(t, h) == fmi2OK {
+                stepped_ok += 1;
+            } else {
+                step_err += 1;
+            }
+            assert!(t0.elapsed().as_secs_f64() < 5.0, "byte {k} mask {mask:#x}: the step took {:?}", t0.elapsed());
+        }
+        // back to the good state in the slot
+        assert_eq!(f.deserialize(&good, &mut r), fmi2OK, "{}", f.msg());
+    }
+    eprintln!("flipped bits: {refused} refused, {stepped_ok} stepped OK, {step_err} step errors (state {} bytes)", good.len());
+    // the instance still works from the good state
+    assert_eq!(f.set_state(s), fmi2OK, "{}", f.msg());
+    assert_eq!(f.step(t, h), fmi2OK, "{}", f.msg());
+    assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, fmi2OK);
+    assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut r) }, fmi2OK);
+}
