@@ -436,6 +436,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         "initialization_seconds": init_seconds,
         "statistics": stats,
         "power_bonds": bonds,
+        "plots": sys.file.settings.plots,
         "consistency_checks": check_results,
         "warnings": sys.warnings,
     });

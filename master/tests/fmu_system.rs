@@ -380,3 +380,34 @@ fn consistency_check_failure_names_the_fix() {
     assert!(!ok);
     assert!(err.contains("osc1.x_start") && err.contains("osc2.x0") && err.contains("set osc1.x0"), "{err}");
 }
+
+/// The figures come from the system's plot description (copied into run.json by `run`), so the
+/// master knows no model's variables; without one, `plot` draws every column in all.png.
+#[test]
+fn plot_follows_the_systems_plot_description() {
+    let fx = fixture_with(|f| {
+        two_oscillator_ssd(f, &[], &[]).replace(
+            "</cosim:Master>",
+            r#"<cosim:Plots><cosim:Marker variable="osc1.x" label="x above 0.5"/>
+                 <cosim:Figure file="positions.png"><cosim:Panel title="Positions" unit="m">
+                   <cosim:Series variable="osc1.x" label="x1"/><cosim:Series variable="osc2.x" label="x2" scale="100" offset="-1"/>
+                 </cosim:Panel><cosim:Panel title="absent"><cosim:Series variable="osc9.nothing"/></cosim:Panel></cosim:Figure>
+               </cosim:Plots></cosim:Master>"#,
+        )
+    });
+    let out = fx.dir.path().join("o");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(rj["plots"]["figures"][0]["panels"][0]["series"][1]["scale"], 100.0);
+    let (ok, stdout, err) = cosim(&["plot", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(out.join("positions.png").is_file() && stdout.contains("positions.png"), "{stdout}");
+    assert!(!out.join("all.png").exists());
+    // without a description: every column
+    let fx2 = fixture();
+    let out2 = fx2.dir.path().join("o");
+    assert!(cosim(&["run", fx2.ssd.to_str().unwrap(), "--output", out2.to_str().unwrap(), "--quiet"]).0);
+    let (ok, stdout, _) = cosim(&["plot", out2.to_str().unwrap()]);
+    assert!(ok && stdout.contains("all.png"), "{stdout}");
+}

@@ -250,7 +250,7 @@ pub mod tempdir {
     use std::path::{Path, PathBuf};
 
     #[derive(Debug)]
-    pub struct TempDir(PathBuf);
+    pub struct TempDir(PathBuf, bool);
 
     impl TempDir {
         /// Creates a fresh directory under the system temp dir.
@@ -261,12 +261,17 @@ pub mod tempdir {
                 let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.subsec_nanos()).unwrap_or(0);
                 let p = base.join(format!("{prefix}-{pid}-{nanos:08x}-{i}"));
                 match std::fs::create_dir(&p) {
-                    Ok(()) => return Ok(TempDir(p)),
+                    Ok(()) => return Ok(TempDir(p, true)),
                     Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
                     Err(e) => return Err(e),
                 }
             }
             Err(std::io::Error::other("cannot create a temporary directory"))
+        }
+        /// A directory that someone else owns: used like a TempDir, but left in place on drop
+        /// (the `--isolate` host opens the master's unpacked copy).
+        pub fn borrowed(path: &Path) -> TempDir {
+            TempDir(path.to_path_buf(), false)
         }
         pub fn path(&self) -> &Path {
             &self.0
@@ -275,7 +280,9 @@ pub mod tempdir {
 
     impl Drop for TempDir {
         fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
+            if self.1 {
+                let _ = std::fs::remove_dir_all(&self.0);
+            }
         }
     }
 }
@@ -361,6 +368,16 @@ impl Fmu {
         let dir = tempdir::TempDir::new("cosim-fmu")
             .map_err(|e| ImportError::Io { path: std::env::temp_dir(), message: format!("cannot create a temporary directory: {e}") })?;
         unpack::unpack(path, dir.path(), budget)?;
+        Fmu::from_unpacked(dir, path, shown_as)
+    }
+
+    /// An archive that the master unpacked and checked already, opened by the `--isolate` host
+    /// process: the description and binary checks are repeated, `dir` is left in place on drop.
+    pub fn open_unpacked(dir: &Path, shown_as: &Path) -> Result<Fmu, ImportError> {
+        Fmu::from_unpacked(tempdir::TempDir::borrowed(dir), shown_as, shown_as).map_err(|e| e.shown_as(shown_as))
+    }
+
+    fn from_unpacked(dir: tempdir::TempDir, path: &Path, shown_as: &Path) -> Result<Fmu, ImportError> {
         let md_path = dir.path().join("modelDescription.xml");
         if !md_path.is_file() {
             return Err(ImportError::MissingDescription { path: path.to_path_buf() });

@@ -2,6 +2,7 @@
 //! residuals, and plots ([`plot`]).
 
 pub mod plot;
+pub mod plotspec;
 
 use crate::algorithm::{Handle, Observation, StepInfo, Value, VarRef, VarType, Watch};
 use serde::Serialize;

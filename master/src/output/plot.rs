@@ -1,81 +1,93 @@
-//! PNG plots laid out like the paper's Figs. 6–9: (a) platform and riser, (b) tensioner,
-//! (c) flex-joint angles; a vertical line marks the disconnect (first time
-//! `riser.disconnected` is true). Variables that are absent are skipped; when none of the
-//! known variables exist, every column is plotted in `all.png`.
+//! PNG figures of a results directory, as the system's plot description says
+//! ([`super::plotspec`], copied into run.json by `cosim run`); without one, every column in its
+//! own panel of `all.png`. The master knows nothing of any model's variables.
+//!
+//! Text is drawn with a sans-serif TrueType font found on the system (`COSIM_FONT` names one
+//! explicitly; otherwise `fc-match`, then the usual font folders); without any font the plots
+//! are drawn without text and a note says so.
 
+use super::plotspec::{Panel, PlotSpec};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// Where the font is loaded from at run time.
-pub const FONT_PATH: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+/// Fonts preferred when several are installed (file names).
+const PREFERRED_FONTS: &[&str] = &["DejaVuSans.ttf", "LiberationSans-Regular.ttf", "NotoSans-Regular.ttf", "FreeSans.ttf", "Arial.ttf"];
 
-/// One panel: title, y-axis label, series (column header, legend label, scale).
-struct Panel {
-    title: &'static str,
-    ylabel: &'static str,
-    series: Vec<(&'static str, &'static str, f64)>,
+/// A sans-serif TrueType font on this system, or None.
+pub fn find_font() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("COSIM_FONT").map(PathBuf::from) {
+        return p.is_file().then_some(p);
+    }
+    if let Ok(out) = std::process::Command::new("fc-match").args(["--format=%{file}", "sans-serif:style=Regular"]).output() {
+        let p = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+        if out.status.success() && p.is_file() && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("ttf")) {
+            return Some(p);
+        }
+    }
+    let mut dirs: Vec<PathBuf> = vec!["/usr/share/fonts".into(), "/usr/local/share/fonts".into()];
+    if let Some(h) = std::env::var_os("HOME").map(PathBuf::from) {
+        dirs.push(h.join(".local/share/fonts"));
+        dirs.push(h.join(".fonts"));
+    }
+    let mut found: Vec<PathBuf> = Vec::new();
+    let mut stack: Vec<(PathBuf, u32)> = dirs.into_iter().map(|d| (d, 0)).collect();
+    while let Some((d, depth)) = stack.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else { continue };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() && depth < 4 {
+                stack.push((p, depth + 1));
+            } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("ttf")) {
+                found.push(p);
+            }
+        }
+    }
+    for name in PREFERRED_FONTS {
+        if let Some(p) = found.iter().find(|p| p.file_name().is_some_and(|f| f == *name)) {
+            return Some(p.clone());
+        }
+    }
+    found.sort();
+    found.into_iter().next()
 }
 
-fn figures() -> Vec<(&'static str, Vec<Panel>)> {
-    let deg = 180.0 / std::f64::consts::PI;
-    vec![
-        (
-            "fig_a_platform_riser.png",
-            vec![
-                Panel { title: "Platform heave", ylabel: "m", series: vec![("riser.platform.heave", "heave", 1.0)] },
-                Panel { title: "LMRP height", ylabel: "m", series: vec![("riser.lmrp.z", "LMRP z", 1.0)] },
-                Panel { title: "LMRP clearance above the BOP", ylabel: "m", series: vec![("riser.lmrp.clearance", "clearance", 1.0)] },
-                Panel {
-                    title: "Tension",
-                    ylabel: "kN",
-                    series: vec![("riser.riser.top_tension", "riser top tension", 1e-3), ("riser.winch.tension", "wire tension", 1e-3)],
-                },
-            ],
-        ),
-        (
-            "fig_b_tensioner.png",
-            vec![
-                Panel { title: "Stroke", ylabel: "m", series: vec![("tensioner.piston.stroke", "stroke", 1.0)] },
-                Panel { title: "Cylinder force", ylabel: "kN", series: vec![("tensioner.cylinder.force", "F_cyl", 1e-3)] },
-                Panel {
-                    title: "Pressures",
-                    ylabel: "bar",
-                    series: vec![("tensioner.lpv.p", "LPV", 1e-5), ("tensioner.hpv.p", "HPV", 1e-5)],
-                },
-                Panel {
-                    title: "Gas temperatures",
-                    ylabel: "°C",
-                    series: vec![("tensioner.lpv.T", "LPV", 1.0), ("tensioner.hpv.T", "HPV", 1.0)],
-                },
-            ],
-        ),
-        (
-            "fig_c_flex_joints.png",
-            vec![
-                Panel { title: "UFJ angle", ylabel: "deg", series: vec![("riser.ufj.angle", "UFJ", deg)] },
-                Panel { title: "LFJ angle", ylabel: "deg", series: vec![("riser.lfj.angle", "LFJ", deg)] },
-            ],
-        ),
-    ]
-}
-
-/// Registers the TTF font once; false when it is not available (plots are then drawn
-/// without text).
+/// Registers a font once; false when none is available (plots are then drawn without text).
 fn ensure_font() -> bool {
     static OK: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *OK.get_or_init(|| match std::fs::read(FONT_PATH) {
-        Ok(bytes) => {
+    *OK.get_or_init(|| match find_font().and_then(|p| std::fs::read(p).ok()) {
+        Some(bytes) => {
             let leaked: &'static [u8] = Box::leak(bytes.into_boxed_slice());
             plotters::style::register_font("sans-serif", FontStyle::Normal, leaked).is_ok()
         }
-        Err(_) => {
-            eprintln!("cosim plot: font {FONT_PATH} not found; drawing plots without text (install fonts-dejavu-core for labels)");
+        None => {
+            eprintln!("cosim plot: no TrueType font found (set COSIM_FONT, or install one, e.g. fonts-dejavu-core); drawing plots without text");
             false
         }
     })
 }
 
 const COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+
+/// The plot description of a results directory: from its run.json, else every column.
+fn spec_for(dir: &Path, headers: &[String]) -> Result<PlotSpec, String> {
+    let rj = dir.join("run.json");
+    if let Ok(text) = std::fs::read_to_string(&rj) {
+        let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", rj.display()))?;
+        if let Some(p) = v.get("plots").filter(|p| !p.is_null()) {
+            return serde_json::from_value(p.clone()).map_err(|e| format!("{}: the plot description is invalid: {e}", rj.display()));
+        }
+    }
+    Ok(PlotSpec::every_column(headers, 8))
+}
+
+/// A panel ready to draw: its description, the data of the series present, and the axis.
+struct Ready<'a> {
+    panel: &'a Panel,
+    data: Vec<(Vec<f64>, String)>,
+    lo: f64,
+    hi: f64,
+    clipped: Option<(f64, f64)>,
+}
 
 /// Writes the figures for the results in `dir/results.csv`; returns the files written.
 pub fn plot_dir(dir: &Path) -> Result<Vec<PathBuf>, String> {
@@ -84,100 +96,172 @@ pub fn plot_dir(dir: &Path) -> Result<Vec<PathBuf>, String> {
     if headers.first().map(String::as_str) != Some("time") {
         return Err(format!("{}: the first column must be 'time'; is this a cosim results file?", csv.display()));
     }
+    let spec = spec_for(dir, &headers)?;
     let col = |name: &str| headers.iter().position(|h| h == name).map(|i| &cols[i]);
     let time = &cols[0];
-    let disconnect = col("riser.disconnected").and_then(|d| d.iter().position(|&x| x > 0.5).map(|i| time[i]));
+    let markers: Vec<(f64, String)> = spec
+        .markers
+        .iter()
+        .filter_map(|m| col(&m.variable).and_then(|d| d.iter().position(|&x| x > 0.5)).map(|i| (time[i], m.label.clone())))
+        .collect();
     let font = ensure_font();
     let mut written = Vec::new();
-    for (file, panels) in figures() {
-        let panels: Vec<(Panel, Vec<(Vec<f64>, &str)>)> = panels
-            .into_iter()
+    for fig in &spec.figures {
+        let ready: Vec<Ready> = fig
+            .panels
+            .iter()
             .filter_map(|p| {
-                let temps = p.title == "Gas temperatures";
-                let data: Vec<(Vec<f64>, &str)> = p
+                let data: Vec<(Vec<f64>, String)> = p
                     .series
                     .iter()
-                    .filter_map(|(h, label, scale)| {
-                        col(h).map(|c| (c.iter().map(|x| if temps { x - 273.15 } else { x * scale }).collect(), *label))
-                    })
+                    .filter_map(|s| col(&s.variable).map(|c| (c.iter().map(|x| x * s.scale + s.offset).collect(), s.label.clone())))
                     .collect();
                 if data.is_empty() {
-                    None
-                } else {
-                    Some((p, data))
+                    return None;
                 }
+                let (lo, hi, clipped) = axis(&data, p.robust);
+                Some(Ready { panel: p, data, lo, hi, clipped })
             })
             .collect();
-        if panels.is_empty() {
+        if ready.is_empty() {
             continue;
         }
-        let out = dir.join(file);
-        draw(&out, time, &panels, disconnect, font).map_err(|e| format!("{}: {e}", out.display()))?;
+        let out = dir.join(&fig.file);
+        draw(&out, time, &ready, &markers, font).map_err(|e| format!("{}: {e}", out.display()))?;
         written.push(out);
-    }
-    if written.is_empty() {
-        // generic: every column (at most 8) in its own panel
-        let mut panels = Vec::new();
-        for (k, h) in headers.iter().enumerate().skip(1).take(8) {
-            let title: &'static str = Box::leak(h.clone().into_boxed_str());
-            panels.push((Panel { title, ylabel: "", series: vec![] }, vec![(cols[k].clone(), title)]));
-        }
-        if !panels.is_empty() {
-            let out = dir.join("all.png");
-            draw(&out, time, &panels, disconnect, font).map_err(|e| format!("{}: {e}", out.display()))?;
-            written.push(out);
-        }
     }
     Ok(written)
 }
 
-fn draw(out: &Path, time: &[f64], panels: &[(Panel, Vec<(Vec<f64>, &str)>)], disconnect: Option<f64>, font: bool) -> Result<(), Box<dyn std::error::Error>> {
+/// The y-axis range of a panel (5 % padding); robust: from the 0.5 and 99.5 percentiles, with
+/// the true extremes returned when they lie outside.
+fn axis(data: &[(Vec<f64>, String)], robust: bool) -> (f64, f64, Option<(f64, f64)>) {
+    let mut all: Vec<f64> = data.iter().flat_map(|(d, _)| d.iter().copied()).filter(|x| x.is_finite()).collect();
+    if all.is_empty() {
+        return (0.0, 1.0, None);
+    }
+    all.sort_by(|a, b| a.total_cmp(b));
+    let (min, max) = (all[0], all[all.len() - 1]);
+    let (mut lo, mut hi) = (min, max);
+    if robust && all.len() >= 200 {
+        let q = |f: f64| all[((all.len() - 1) as f64 * f).round() as usize];
+        lo = q(0.005);
+        hi = q(0.995);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-12 * hi.abs().max(1.0));
+    let (lo, hi) = (lo - pad, hi + pad);
+    let clipped = (min < lo || max > hi).then_some((min, max));
+    (lo, hi, clipped)
+}
+
+/// A tick label without needless decimals ("10", not "10.0"; "0.25").
+fn tick(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let s = format!("{:.4}", x);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
+/// A number with about four significant digits.
+fn readable(x: f64) -> String {
+    let a = x.abs();
+    if a >= 1e6 || (a != 0.0 && a < 1e-3) {
+        format!("{x:.3e}")
+    } else if a >= 100.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.3}").trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn draw(out: &Path, time: &[f64], panels: &[Ready], markers: &[(f64, String)], font: bool) -> Result<(), Box<dyn std::error::Error>> {
     let h = 260 * panels.len() as u32;
     let root = BitMapBackend::new(out, (1100, h)).into_drawing_area();
     root.fill(&WHITE)?;
     let areas = root.split_evenly((panels.len(), 1));
     let (t0, t1) = (time.first().copied().unwrap_or(0.0), time.last().copied().unwrap_or(1.0));
     let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
-    for (area, (panel, data)) in areas.iter().zip(panels) {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (d, _) in data {
-            for &x in d.iter().filter(|x| x.is_finite()) {
-                lo = lo.min(x);
-                hi = hi.max(x);
-            }
-        }
-        if !lo.is_finite() {
-            lo = 0.0;
-            hi = 1.0;
-        }
-        let pad = ((hi - lo) * 0.05).max(1e-12 * hi.abs().max(1.0));
-        let (lo, hi) = (lo - pad, hi + pad);
+    for (area, r) in areas.iter().zip(panels) {
+        let (lo, hi) = (r.lo, r.hi);
         let mut builder = ChartBuilder::on(area);
-        builder.margin(8);
+        // room on the right so that the last time tick is not cut off
+        builder.margin(8).margin_right(28);
         if font {
-            builder.caption(panel.title, ("sans-serif", 18)).x_label_area_size(30).y_label_area_size(70);
+            let mut title = r.panel.title.clone();
+            if let Some((min, max)) = r.clipped {
+                title.push_str(&format!("  (axis clipped; range {} to {} {})", readable(min), readable(max), r.panel.unit));
+            }
+            builder.caption(title, ("sans-serif", 18)).x_label_area_size(30).y_label_area_size(70);
         }
         let mut chart = builder.build_cartesian_2d(t0..t1, lo..hi)?;
         if font {
-            chart.configure_mesh().x_desc("time [s]").y_desc(panel.ylabel).label_style(("sans-serif", 13)).draw()?;
+            chart
+                .configure_mesh()
+                .x_desc("time [s]")
+                .y_desc(if r.panel.unit.is_empty() { String::new() } else { format!("[{}]", r.panel.unit) })
+                .x_label_formatter(&|x| tick(*x))
+                .y_label_formatter(&|y| tick(*y))
+                .label_style(("sans-serif", 13))
+                .draw()?;
         } else {
             chart.configure_mesh().x_labels(0).y_labels(0).draw()?;
         }
-        for (k, (d, label)) in data.iter().enumerate() {
+        for (k, (d, label)) in r.data.iter().enumerate() {
             let c = COLORS[k % COLORS.len()];
-            let s = chart.draw_series(LineSeries::new(time.iter().copied().zip(d.iter().copied()).filter(|p| p.1.is_finite()), c.stroke_width(1)))?;
+            let pts = time.iter().copied().zip(d.iter().copied()).filter(|p| p.1.is_finite()).map(|(t, y)| (t, y.clamp(lo, hi)));
+            let s = chart.draw_series(LineSeries::new(pts, c.stroke_width(1)))?;
             if font {
-                let label = label.to_string();
-                s.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+                let label = label.clone();
+                s.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
             }
         }
-        if let Some(td) = disconnect {
-            chart.draw_series(LineSeries::new(vec![(td, lo), (td, hi)], BLACK.stroke_width(1)))?;
+        for (tm, label) in markers {
+            chart.draw_series(LineSeries::new(vec![(*tm, lo), (*tm, hi)], BLACK.mix(0.6).stroke_width(1)))?;
+            if font && !label.is_empty() {
+                chart.draw_series(std::iter::once(Text::new(format!(" {label}"), (*tm, hi), ("sans-serif", 12).into_font().color(&BLACK))))?;
+            }
         }
         if font {
-            chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 13)).draw()?;
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.55))
+                .border_style(BLACK.mix(0.3))
+                .label_font(("sans-serif", 13))
+                .draw()?;
         }
     }
     root.present()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_have_no_needless_decimals() {
+        assert_eq!(tick(10.0), "10");
+        assert_eq!(tick(0.25), "0.25");
+        assert_eq!(tick(-80.0), "-80");
+        assert_eq!(tick(1e-9), "0");
+    }
+
+    #[test]
+    fn robust_axis_ignores_a_short_spike_and_reports_it() {
+        let mut d: Vec<f64> = (0..1000).map(|i| 374.0 + (i as f64 * 0.01).sin()).collect();
+        d[500] = 5000.0;
+        let (lo, hi, clipped) = axis(&[(d.clone(), "T".into())], true);
+        assert!(lo > 370.0 && hi < 380.0, "{lo} {hi}");
+        let min = d.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert_eq!(clipped, Some((min, 5000.0)));
+        let (_, hi, clipped) = axis(&[(d, "T".into())], false);
+        assert!(hi > 5000.0 && clipped.is_none());
+    }
 }

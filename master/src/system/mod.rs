@@ -128,6 +128,10 @@ pub struct MasterSettings {
     pub acceleration: Option<String>,
     pub checks: Vec<ConsistencyCheck>,
     pub bonds: Vec<BondDef>,
+    /// The figures `cosim plot` draws (`<cosim:Plots>`, inline or from a file).
+    pub plots: Option<crate::output::plotspec::PlotSpec>,
+    /// The plot description file, when it is one (an .ssp archive must carry it).
+    pub plots_source: Option<String>,
 }
 
 /// A parsed system file.
@@ -437,7 +441,7 @@ impl SystemFile {
                     continue;
                 }
                 if let Some(m) = a.first("Master") {
-                    settings = parse_settings(file, m)?;
+                    settings = parse_settings(file, base, m)?;
                 }
             }
         }
@@ -446,7 +450,7 @@ impl SystemFile {
     }
 }
 
-fn parse_settings(file: &Path, m: &Element) -> Result<MasterSettings, SystemError> {
+fn parse_settings(file: &Path, base: &Path, m: &Element) -> Result<MasterSettings, SystemError> {
     let mut s = MasterSettings {
         scheme: m.get("scheme").map(str::to_string),
         order: m.get("order").map(|o| o.split_whitespace().map(str::to_string).collect()).unwrap_or_default(),
@@ -473,6 +477,20 @@ fn parse_settings(file: &Path, m: &Element) -> Result<MasterSettings, SystemErro
             relative_tolerance: c.get("relativeTolerance").map(|v| parse_f64(file, "relativeTolerance", v)).transpose()?.unwrap_or(0.005),
             fix: c.get("fix").unwrap_or("").to_string(),
         });
+    }
+    if let Some(pl) = m.first("Plots") {
+        let spec = match pl.get("source") {
+            Some(src) => {
+                let p = base.join(src);
+                let text = import::unpack::read_text_file(&p, import::unpack::MAX_TEXT_BYTES)
+                    .map_err(|e| file_err(file, format!("plot description '{src}' cannot be read ({e}); the path is relative to the system file")))?;
+                let root = Element::parse(&text).map_err(|e| file_err(&p, format!("not valid XML: {e}")))?;
+                s.plots_source = Some(src.to_string());
+                crate::output::plotspec::PlotSpec::from_element(&root).map_err(|e| file_err(&p, e))?
+            }
+            None => crate::output::plotspec::PlotSpec::from_element(pl).map_err(|e| file_err(file, e))?,
+        };
+        s.plots = Some(spec);
     }
     for b in m.children_named("PowerBond") {
         let g = |k: &str| b.get(k).map(str::to_string).ok_or_else(|| file_err(file, format!("<PowerBond> needs attribute {k}")));

@@ -128,6 +128,15 @@ fn ssp_archives(root: &Path, target: &Path) -> Result<()> {
                 fmus.push(f.id);
             }
         }
+        // files the master annotation refers to (the plot description) travel in resources/
+        let mut extra = Vec::new();
+        for src in ["plots/riser-figures.xml"] {
+            let from = format!("source=\"{src}\"");
+            if ssd.contains(&from) {
+                ssd = ssd.replace(&from, &format!("source=\"resources/{src}\""));
+                extra.push((format!("resources/{src}"), std::fs::read(root.join("examples").join(src))?));
+            }
+        }
         let name = p.file_stem().unwrap().to_string_lossy().to_string();
         let out = dir.join(format!("{}.ssp", name));
         let file = std::fs::File::create(&out).with_context(|| format!("creating {}", out.display()))?;
@@ -138,6 +147,10 @@ fn ssp_archives(root: &Path, target: &Path) -> Result<()> {
         for id in fmus {
             zip.start_file(format!("resources/{}.fmu", id), opts)?;
             zip.write_all(&std::fs::read(target.join("fmu").join(format!("{}.fmu", id)))?)?;
+        }
+        for (entry, bytes) in extra {
+            zip.start_file(entry, opts)?;
+            zip.write_all(&bytes)?;
         }
         zip.finish()?;
     }
