@@ -5,11 +5,13 @@
 //! - [`slave`]: the slave interface ([`slave::Slave`], values, errors, capabilities) that the
 //!   importer implements and the algorithms use.
 //! - [`algorithm`]: coupling schemes over an abstract [`slave::Slave`].
+//! - [`isolate`]: FMU instances in child processes (`--isolate`), as a [`algorithm::Slave`].
 //! - [`output`]: CSV results, the JSON run record, plots.
 //! - [`sandbox`]: Landlock and seccomp confinement of the process that runs FMU code.
 
 pub mod algorithm;
 pub mod import;
+pub mod isolate;
 pub mod output;
 pub mod sandbox;
 pub mod slave;
