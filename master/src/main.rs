@@ -2,7 +2,7 @@
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
-use cosim::algorithm::{Acceleration, Coupling, RunConfig, Scheme, Slave, VarType};
+use cosim::algorithm::{Acceleration, Coupling, RunConfig, Scheme, VarType};
 use cosim::import::Fmu;
 use cosim::output::{self, BondAccumulator, Column, Recorder};
 use cosim::system::{var_type, LoadedSystem, SystemFile};
@@ -77,6 +77,25 @@ struct RunArgs {
     /// Run even when a consistency check of the system file fails
     #[arg(long)]
     skip_checks: bool,
+    #[command(flatten)]
+    isolation: IsolationArgs,
+}
+
+#[derive(clap::Args)]
+struct IsolationArgs {
+    /// Run FMU instances in child processes: all, or those named (--isolate=riser,tensioner);
+    /// a crash or hang in an FMU then ends the run with an error and keeps the results
+    #[arg(long, num_args = 0..=1, value_delimiter = ',', value_name = "NAMES")]
+    isolate: Option<Vec<String>>,
+    /// With --isolate: abandon (kill) an isolated FMU whose call does not return within SECONDS
+    #[arg(long, value_name = "SECONDS")]
+    step_timeout: Option<f64>,
+}
+
+impl IsolationArgs {
+    fn options(&self) -> Result<cosim::isolate::Options> {
+        cosim::isolate::Options::from_cli(self.isolate.as_deref(), self.step_timeout).map_err(|e| anyhow!(e))
+    }
 }
 
 #[derive(Subcommand)]
@@ -92,6 +111,8 @@ enum Command {
         path: PathBuf,
         #[arg(long = "set")]
         set: Vec<String>,
+        #[command(flatten)]
+        isolation: IsolationArgs,
     },
 }
 
@@ -108,7 +129,7 @@ fn main() {
         Command::Run(a) => cmd_run(a),
         Command::Plot { dir } => cmd_plot(&dir),
         Command::Info { fmu } => cmd_info(&fmu),
-        Command::Check { path, set } => cmd_check(&path, &set),
+        Command::Check { path, set, isolation } => isolation.options().and_then(|iso| cmd_check(&path, &set, &iso)),
     };
     if let Err(e) = r {
         eprintln!("error: {e:#}");
@@ -200,8 +221,14 @@ fn cmd_info(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn cmd_check(path: &Path, set: &[String]) -> Result<()> {
+fn cmd_check(path: &Path, set: &[String], iso: &cosim::isolate::Options) -> Result<()> {
     if is_fmu(path) {
+        if iso.any() {
+            let fmu = Fmu::unpack(path)?;
+            drop(cosim::isolate::IsolatedSlave::spawn(&fmu, "check", true, false, iso.call_timeout)?);
+            println!("{}: OK (FMI 2.0 Co-Simulation, all functions present, instantiation succeeded in a child process)", path.display());
+            return Ok(());
+        }
         let fmu = Fmu::load(path)?;
         let inst = fmu.instantiate("check", true, false)?;
         drop(inst);
@@ -212,14 +239,14 @@ fn cmd_check(path: &Path, set: &[String]) -> Result<()> {
         return Ok(());
     }
     let file = SystemFile::load(path)?;
-    let sys = LoadedSystem::load(file, set, true, true)?;
+    let sys = LoadedSystem::load_with(file, set, true, true, iso)?;
     for w in &sys.warnings {
         println!("warning: {w}");
     }
     println!(
         "{}: OK ({} instances, {} connections, {} parameter links, {} values)",
         path.display(),
-        sys.instances.len(),
+        sys.names().len(),
         sys.links.len(),
         sys.parameter_links.len(),
         sys.values.len()
@@ -246,7 +273,8 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     if a.every == 0 {
         bail!("--every must be at least 1 (record every N-th communication point)");
     }
-    let mut sys = LoadedSystem::load(file, &a.set, a.quiet, true)?;
+    let iso = a.isolation.options()?;
+    let mut sys = LoadedSystem::load_with(file, &a.set, a.quiet, true, &iso)?;
     for w in &sys.warnings {
         eprintln!("warning: {w}");
     }
@@ -325,8 +353,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     let out_dir = a.output.clone().unwrap_or_else(|| output::default_output_dir(&sys_name));
     std::fs::create_dir_all(&out_dir).with_context(|| format!("cannot create the output directory {}", out_dir.display()))?;
 
-    let instances = std::mem::take(&mut sys.instances);
-    let slaves: Vec<Box<dyn Slave>> = instances.into_iter().map(|i| Box::new(i) as Box<dyn Slave>).collect();
+    let slaves = sys.take_slaves();
     let mut coupling = Coupling { slaves, links: sys.links.clone(), parameter_links: sys.parameter_links.clone() };
     let init_wall = std::time::Instant::now();
     coupling.initialize(start, Some(stop), &sys.values).map_err(|e| anyhow!("initialization failed {e}"))?;
@@ -439,6 +466,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         "plots": sys.file.settings.plots,
         "consistency_checks": check_results,
         "warnings": sys.warnings,
+        "isolated": names.iter().filter(|n| iso.covers(n)).collect::<Vec<_>>(),
     });
     let json_path = out_dir.join("run.json");
     output::write_json(&json_path, &run_json).with_context(|| format!("cannot write {}", json_path.display()))?;

@@ -535,7 +535,10 @@ pub struct LoadedSystem {
     pub file: SystemFile,
     /// One per component; components with the same FMU file share one unpacked copy.
     pub fmus: Vec<std::sync::Arc<Fmu>>,
+    /// The instances in this process, in system order (without the isolated ones).
     pub instances: Vec<Instance>,
+    /// The instances in child processes (`--isolate`), with their component index.
+    pub isolated: Vec<(usize, crate::isolate::IsolatedSlave)>,
     pub links: Vec<Link>,
     pub parameter_links: Vec<Link>,
     /// Values to set before initialization (after `--set` overrides).
@@ -557,6 +560,14 @@ impl LoadedSystem {
     /// `overrides` ("instance.variable=value"), resolves and checks every connection.
     /// Instantiation is skipped when `instantiate` is false (`cosim check`).
     pub fn load(file: SystemFile, overrides: &[String], quiet: bool, instantiate: bool) -> Result<LoadedSystem, SystemError> {
+        Self::load_with(file, overrides, quiet, instantiate, &crate::isolate::Options::none())
+    }
+
+    /// As [`LoadedSystem::load`]; the instances `isolate` covers run in child processes (their
+    /// FMU's binary is then not loaded into this process at all).
+    pub fn load_with(file: SystemFile, overrides: &[String], quiet: bool, instantiate: bool, isolate: &crate::isolate::Options) -> Result<LoadedSystem, SystemError> {
+        let names: Vec<String> = file.components.iter().map(|c| c.name.clone()).collect();
+        isolate.check_names(&names).map_err(|m| SystemError::Check { file: file.path.clone(), message: m })?;
         let mut fmus: Vec<std::sync::Arc<Fmu>> = Vec::new();
         let mut budget = file.budget;
         let mut seen: Vec<(PathBuf, std::sync::Arc<Fmu>)> = Vec::new();
@@ -567,7 +578,8 @@ impl LoadedSystem {
                 continue;
             }
             let mut fmu = Fmu::unpack_as(&c.path, &c.shown, &mut budget)?;
-            if instantiate {
+            let in_process = |d: &ComponentDef| !isolate.covers(&d.name) && d.path.canonicalize().unwrap_or_else(|_| d.path.clone()) == key;
+            if instantiate && file.components.iter().any(in_process) {
                 fmu.load_binary()?;
             }
             let fmu = std::sync::Arc::new(fmu);
@@ -757,12 +769,32 @@ impl LoadedSystem {
         }
 
         let mut instances = Vec::new();
+        let mut isolated = Vec::new();
         if instantiate {
-            for (c, f) in file.components.iter().zip(&fmus) {
-                instances.push(f.instantiate(&c.name, quiet, !quiet)?);
+            for (i, (c, f)) in file.components.iter().zip(&fmus).enumerate() {
+                if isolate.covers(&c.name) {
+                    isolated.push((i, crate::isolate::IsolatedSlave::spawn(f, &c.name, quiet, !quiet, isolate.call_timeout)?));
+                } else {
+                    instances.push(f.instantiate(&c.name, quiet, !quiet)?);
+                }
             }
         }
-        Ok(LoadedSystem { file, fmus, instances, links, parameter_links, values, value_log, warnings })
+        Ok(LoadedSystem { file, fmus, instances, isolated, links, parameter_links, values, value_log, warnings })
+    }
+
+    /// Takes the instances out, in process and isolated, as slaves in system order.
+    pub fn take_slaves(&mut self) -> Vec<Box<dyn crate::algorithm::Slave>> {
+        let mut local = std::mem::take(&mut self.instances).into_iter();
+        let mut isolated = std::mem::take(&mut self.isolated).into_iter().peekable();
+        let mut out: Vec<Box<dyn crate::algorithm::Slave>> = Vec::new();
+        for i in 0..self.file.components.len() {
+            if isolated.peek().is_some_and(|(j, _)| *j == i) {
+                out.extend(isolated.next().map(|(_, s)| Box::new(s) as Box<dyn crate::algorithm::Slave>));
+            } else {
+                out.extend(local.next().map(|s| Box::new(s) as Box<dyn crate::algorithm::Slave>));
+            }
+        }
+        out
     }
 
     /// Resolves "instance.variable".

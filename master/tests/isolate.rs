@@ -1,0 +1,389 @@
+//! FMUs hosted out of process (`--isolate`): a crash or hang in an FMU becomes an error that
+//! names the instance, the signal and the function, with the results so far kept; results are
+//! bit-identical to in-process runs; the host dies with the master.
+//!
+//! The misbehaving FMUs are the oscillator test FMU behind a small C shim (compiled here with
+//! `cc`): it forwards every FMI call to the real oscillator library (dlopen) and, for the
+//! instance named `osc2`, crashes or hangs in fmi2DoStep from t = 0.5 s on, or crashes in
+//! fmi2Instantiate.
+
+mod common;
+use common::*;
+use fmi2::Model;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+const SHIM: &str = r#"
+#include <dlfcn.h>
+#include <signal.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+static void *real;
+static void *victim; /* the component of the instance named osc2 */
+
+static void *sym(const char *name) {
+    if (!real) real = dlopen(REAL_LIB, RTLD_NOW | RTLD_LOCAL);
+    if (!real) abort();
+    void *f = dlsym(real, name);
+    if (!f) abort();
+    return f;
+}
+
+/* A null pointer the compiler cannot see through (a literal null store is undefined
+   behaviour, and the optimizer deletes the branch). */
+static volatile int *volatile nowhere;
+
+static void misbehave(void) {
+#if MODE == 1
+    *nowhere = 1;                     /* SIGSEGV */
+#elif MODE == 2
+    abort();                          /* SIGABRT */
+#elif MODE == 3
+    /* SIGBUS: touch a page mapped beyond the end of an (empty) file */
+    FILE *f = tmpfile();
+    volatile char *p = f ? mmap(NULL, 4096, PROT_READ, MAP_SHARED, fileno(f), 0) : MAP_FAILED;
+    if (p != MAP_FAILED) (void)p[0];
+    abort();
+#elif MODE == 4
+    for (;;) pause();                 /* hangs */
+#endif
+}
+
+#define FWD(ret, name, params, args) \
+    ret name params { static ret (*f) params; if (!f) f = (ret (*) params) sym(#name); return f args; }
+
+typedef void *C;
+FWD(const char *, fmi2GetTypesPlatform, (void), ())
+FWD(const char *, fmi2GetVersion, (void), ())
+FWD(int, fmi2SetDebugLogging, (C c, int on, size_t n, const char *const cat[]), (c, on, n, cat))
+FWD(void, fmi2FreeInstance, (C c), (c))
+FWD(int, fmi2SetupExperiment, (C c, int td, double tol, double t0, int sd, double t1), (c, td, tol, t0, sd, t1))
+FWD(int, fmi2EnterInitializationMode, (C c), (c))
+FWD(int, fmi2ExitInitializationMode, (C c), (c))
+FWD(int, fmi2Terminate, (C c), (c))
+FWD(int, fmi2Reset, (C c), (c))
+FWD(int, fmi2GetReal, (C c, const unsigned *vr, size_t n, double *v), (c, vr, n, v))
+FWD(int, fmi2GetInteger, (C c, const unsigned *vr, size_t n, int *v), (c, vr, n, v))
+FWD(int, fmi2GetBoolean, (C c, const unsigned *vr, size_t n, int *v), (c, vr, n, v))
+FWD(int, fmi2GetString, (C c, const unsigned *vr, size_t n, const char **v), (c, vr, n, v))
+FWD(int, fmi2SetReal, (C c, const unsigned *vr, size_t n, const double *v), (c, vr, n, v))
+FWD(int, fmi2SetInteger, (C c, const unsigned *vr, size_t n, const int *v), (c, vr, n, v))
+FWD(int, fmi2SetBoolean, (C c, const unsigned *vr, size_t n, const int *v), (c, vr, n, v))
+FWD(int, fmi2SetString, (C c, const unsigned *vr, size_t n, const char *const *v), (c, vr, n, v))
+FWD(int, fmi2GetFMUstate, (C c, void **s), (c, s))
+FWD(int, fmi2SetFMUstate, (C c, void *s), (c, s))
+FWD(int, fmi2FreeFMUstate, (C c, void **s), (c, s))
+FWD(int, fmi2SerializedFMUstateSize, (C c, void *s, size_t *n), (c, s, n))
+FWD(int, fmi2SerializeFMUstate, (C c, void *s, char *b, size_t n), (c, s, b, n))
+FWD(int, fmi2DeSerializeFMUstate, (C c, const char *b, size_t n, void **s), (c, b, n, s))
+FWD(int, fmi2GetDirectionalDerivative, (C c, const unsigned *u, size_t nu, const unsigned *z, size_t nz, const double *dv, double *df), (c, u, nu, z, nz, dv, df))
+FWD(int, fmi2SetRealInputDerivatives, (C c, const unsigned *vr, size_t n, const int *o, const double *v), (c, vr, n, o, v))
+FWD(int, fmi2GetRealOutputDerivatives, (C c, const unsigned *vr, size_t n, const int *o, double *v), (c, vr, n, o, v))
+FWD(int, fmi2CancelStep, (C c), (c))
+FWD(int, fmi2GetStatus, (C c, int k, int *v), (c, k, v))
+FWD(int, fmi2GetRealStatus, (C c, int k, double *v), (c, k, v))
+FWD(int, fmi2GetIntegerStatus, (C c, int k, int *v), (c, k, v))
+FWD(int, fmi2GetBooleanStatus, (C c, int k, int *v), (c, k, v))
+FWD(int, fmi2GetStringStatus, (C c, int k, const char **v), (c, k, v))
+
+C fmi2Instantiate(const char *name, int type, const char *guid, const char *uri, const void *cb, int vis, int log) {
+    static C (*f)(const char *, int, const char *, const char *, const void *, int, int);
+    if (!f) f = (C (*)(const char *, int, const char *, const char *, const void *, int, int)) sym("fmi2Instantiate");
+    int target = name && strcmp(name, "osc2") == 0;
+#if MODE == 5
+    if (target) *nowhere = 1;         /* SIGSEGV while instantiating */
+#endif
+    C c = f(name, type, guid, uri, cb, vis, log);
+    if (target) victim = c;
+    return c;
+}
+
+int fmi2DoStep(C c, double t, double h, int no_rollback) {
+    static int (*f)(C, double, double, int);
+    if (!f) f = (int (*)(C, double, double, int)) sym("fmi2DoStep");
+    if (c == victim && t >= 0.5 - 1e-9) misbehave();
+    return f(c, t, h, no_rollback);
+}
+"#;
+
+const SEGV: u32 = 1;
+const ABORT: u32 = 2;
+const BUS: u32 = 3;
+const HANG: u32 = 4;
+const SEGV_IN_INSTANTIATE: u32 = 5;
+
+/// The oscillator FMU whose binary is the shim in `mode` (0: well-behaved forwarding). None
+/// when no C compiler is available.
+fn shim_fmu(dir: &Path, mode: u32) -> Option<PathBuf> {
+    let src = dir.join(format!("shim{mode}.c"));
+    std::fs::write(&src, SHIM).unwrap();
+    let lib = dir.join(format!("shim{mode}.so"));
+    let real = oscillator_library();
+    let ok = Command::new("cc")
+        .args(["-shared", "-fPIC", "-O1", "-o"])
+        .arg(&lib)
+        .arg(&src)
+        .arg(format!("-DMODE={mode}"))
+        .arg(format!("-DREAL_LIB=\"{}\"", real.display()))
+        .arg("-ldl")
+        .status()
+        .map(|s| s.success())
+        .unwrap_or(false);
+    if !ok {
+        return None;
+    }
+    let md = oscillator::fmu::OscillatorFmu::model_description().to_xml();
+    let out = dir.join(format!("shim{mode}.fmu"));
+    fmi2::package::write_fmu(&out, &md, &lib, "oscillator", "<html><body>shim</body></html>", &[]).unwrap();
+    Some(out)
+}
+
+fn param(name: &str, ty: &str, value: &str) -> String {
+    format!(r#"<ssv:Parameter name="{name}"><ssv:{ty} value="{value}"/></ssv:Parameter>"#)
+}
+
+/// The two-oscillator system (tests/common: osc1.v → osc2.port.velocity, osc2.port.force →
+/// osc1.force) over `fmu`, with the given scheme.
+fn two_oscillators(fmu: &str, scheme: &str, extrapolation: u32) -> String {
+    let comp = |name: &str, params: Vec<String>| {
+        format!(
+            r#"<ssd:Component name="{name}" source="{fmu}" type="application/x-fmu-sharedlibrary">
+  <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+    <ssv:ParameterSet version="1.0" name="{name}-p"><ssv:Parameters>{}</ssv:Parameters></ssv:ParameterSet>
+  </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+</ssd:Component>"#,
+            params.join("")
+        )
+    };
+    let p1 = vec![param("mass", "Real", &M1.to_string()), param("stiffness", "Real", &K1.to_string()), param("x0", "Real", &X10.to_string())];
+    let p2 = vec![
+        param("mode", "Integer", "1"),
+        param("mass", "Real", &M2.to_string()),
+        param("stiffness", "Real", &K2.to_string()),
+        param("coupling_stiffness", "Real", &KC.to_string()),
+        param("x0", "Real", &X20.to_string()),
+        param("e0", "Real", &(X10 - X20).to_string()),
+    ];
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="two-oscillators"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
+<ssd:System name="sys">
+<ssd:Elements>
+{}
+{}
+</ssd:Elements>
+<ssd:Connections>
+<ssd:Connection startElement="osc1" startConnector="v" endElement="osc2" endConnector="port.velocity"/>
+<ssd:Connection startElement="osc2" startConnector="port.force" endElement="osc1" endConnector="force"/>
+</ssd:Connections>
+</ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="2"/>
+<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master">
+  <cosim:Master xmlns:cosim="urn:org.riser-cosim:master" scheme="{scheme}" extrapolation="{extrapolation}" step="0.01">
+    <cosim:PowerBond name="spring" forceOutput="osc2.port.force" forceInput="osc1.force" velocityOutput="osc1.v" velocityInput="osc2.port.velocity"/>
+  </cosim:Master>
+</ssc:Annotation></ssd:Annotations>
+</ssd:SystemStructureDescription>
+"#,
+        comp("osc1", p1),
+        comp("osc2", p2)
+    )
+}
+
+struct Run {
+    code: Option<i32>,
+    stderr: String,
+    seconds: f64,
+}
+
+fn cosim(args: &[&str]) -> Run {
+    let t0 = Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim")).args(args).env("COSIM_FMU_HOST", env!("CARGO_BIN_EXE_cosim-fmu-host")).output().unwrap();
+    Run { code: out.status.code(), stderr: String::from_utf8_lossy(&out.stderr).into_owned(), seconds: t0.elapsed().as_secs_f64() }
+}
+
+/// A system over the shim FMU in `mode`, in a fresh directory.
+fn shim_system(mode: u32) -> Option<(tempfile::TempDir, PathBuf)> {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = shim_fmu(dir.path(), mode)?;
+    let ssd = dir.path().join("system.ssd");
+    std::fs::write(&ssd, two_oscillators(fmu.file_name().unwrap().to_str().unwrap(), "gauss-seidel", 0)).unwrap();
+    Some((dir, ssd))
+}
+
+/// What a failed isolated run must leave: exit code 1 within `max_seconds`, the message, and
+/// the rows up to t = 0.5 s (51 rows) in results.csv with run.json saying where it failed.
+fn assert_failed_run_kept_results(r: &Run, out: &Path, needles: &[&str], max_seconds: f64) {
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
+    assert!(r.seconds < max_seconds, "took {} s: {}", r.seconds, r.stderr);
+    for n in needles {
+        assert!(r.stderr.contains(n), "missing '{n}' in: {}", r.stderr);
+    }
+    let (_, cols) = cosim::output::read_csv(&out.join("results.csv")).unwrap();
+    assert_eq!(cols[0].len(), 51, "rows 0, 0.01, …, 0.5 are kept");
+    assert!((cols[0].last().unwrap() - 0.5).abs() < 1e-12);
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(json["status"], "failed");
+    assert_eq!(json["failed_at_time"], 0.5);
+    assert_eq!(json["isolated"], serde_json::json!(["osc1", "osc2"]));
+}
+
+#[test]
+fn segfault_in_do_step_is_an_error_that_keeps_the_results() {
+    let Some((dir, ssd)) = shim_system(SEGV) else {
+        eprintln!("no C compiler: skipped");
+        return;
+    };
+    let out = dir.path().join("out");
+    let r = cosim(&["run", ssd.to_str().unwrap(), "-o", out.to_str().unwrap(), "--quiet", "--isolate"]);
+    assert_failed_run_kept_results(&r, &out, &["osc2 crashed with SIGSEGV in fmi2DoStep at t = 0.5 s"], 30.0);
+}
+
+#[test]
+fn abort_and_sigbus_are_named() {
+    for (mode, sig) in [(ABORT, "SIGABRT"), (BUS, "SIGBUS")] {
+        let Some((dir, ssd)) = shim_system(mode) else {
+            eprintln!("no C compiler: skipped");
+            return;
+        };
+        let out = dir.path().join("out");
+        // only the crashing instance isolated: the other one runs in process
+        let r = cosim(&["run", ssd.to_str().unwrap(), "-o", out.to_str().unwrap(), "--quiet", "--isolate=osc2"]);
+        assert_eq!(r.code, Some(1), "{}", r.stderr);
+        assert!(r.stderr.contains(&format!("osc2 crashed with {sig} in fmi2DoStep at t = 0.5 s")), "{}", r.stderr);
+        let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+        assert_eq!(json["isolated"], serde_json::json!(["osc2"]));
+        assert_eq!(json["rows"], 51);
+    }
+}
+
+#[test]
+fn hang_is_abandoned_after_the_step_timeout() {
+    let Some((dir, ssd)) = shim_system(HANG) else {
+        eprintln!("no C compiler: skipped");
+        return;
+    };
+    let out = dir.path().join("out");
+    let r = cosim(&["run", ssd.to_str().unwrap(), "-o", out.to_str().unwrap(), "--quiet", "--isolate", "--step-timeout", "2"]);
+    assert_failed_run_kept_results(&r, &out, &["osc2 did not return from fmi2DoStep within 2 s at t = 0.5 s", "killed"], 30.0);
+    assert!(r.seconds >= 2.0, "gave up after {} s, before the timeout", r.seconds);
+}
+
+#[test]
+fn crash_while_instantiating_is_named_by_check() {
+    let Some((_dir, ssd)) = shim_system(SEGV_IN_INSTANTIATE) else {
+        eprintln!("no C compiler: skipped");
+        return;
+    };
+    let r = cosim(&["check", ssd.to_str().unwrap(), "--isolate"]);
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
+    assert!(r.stderr.contains("osc2 crashed with SIGSEGV in fmi2Instantiate"), "{}", r.stderr);
+    assert!(r.stderr.contains("shim5.fmu"), "the FMU file is named: {}", r.stderr);
+}
+
+#[test]
+fn step_timeout_needs_isolate_and_names_must_exist() {
+    let Some((_dir, ssd)) = shim_system(0) else {
+        eprintln!("no C compiler: skipped");
+        return;
+    };
+    let r = cosim(&["run", ssd.to_str().unwrap(), "--step-timeout", "1"]);
+    assert_eq!(r.code, Some(1));
+    assert!(r.stderr.contains("--step-timeout needs --isolate"), "{}", r.stderr);
+    let r = cosim(&["check", ssd.to_str().unwrap(), "--isolate=osc3"]);
+    assert_eq!(r.code, Some(1));
+    assert!(r.stderr.contains("--isolate names 'osc3', which is not an instance (instances: osc1, osc2)"), "{}", r.stderr);
+    let r = cosim(&["check", ssd.to_str().unwrap(), "--isolate=osc1,osc2"]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+}
+
+/// Every scheme (Gauss–Seidel, Jacobi, iterated with state rollback; extrapolation 0–2, so
+/// fmi2SetRealInputDerivatives too): the isolated run writes byte for byte the results of the
+/// in-process run.
+#[test]
+fn isolated_results_are_bit_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    for (scheme, p) in [("gauss-seidel", 0), ("gauss-seidel", 2), ("jacobi", 1), ("iterated", 1)] {
+        let ssd = dir.path().join(format!("{scheme}-{p}.ssd"));
+        std::fs::write(&ssd, two_oscillators("oscillator.fmu", scheme, p)).unwrap();
+        let mut csv = Vec::new();
+        for iso in [None, Some("--isolate"), Some("--isolate=osc2")] {
+            let out = dir.path().join(format!("{scheme}-{p}-{}", iso.unwrap_or("in-process")));
+            let mut args = vec!["run", ssd.to_str().unwrap(), "-o", out.to_str().unwrap(), "--quiet", "--vars", "*"];
+            args.extend(iso);
+            let r = cosim(&args);
+            assert_eq!(r.code, Some(0), "{scheme} {iso:?}: {}", r.stderr);
+            csv.push(std::fs::read(out.join("results.csv")).unwrap());
+        }
+        assert!(csv[0].len() > 1000);
+        assert!(csv[1] == csv[0], "{scheme}, extrapolation {p}: --isolate changed the results");
+        assert!(csv[2] == csv[0], "{scheme}, extrapolation {p}: --isolate=osc2 changed the results");
+    }
+}
+
+/// The children of process `pid` (from /proc).
+fn children(pid: u32) -> Vec<u32> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(p) = e.file_name().to_string_lossy().parse::<u32>() else { continue };
+        if let Ok(stat) = std::fs::read_to_string(format!("/proc/{p}/stat")) {
+            // pid (comm) state ppid …: comm may contain spaces, so split after the last ')'
+            if let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) {
+                if rest.split_whitespace().nth(1).and_then(|x| x.parse::<u32>().ok()) == Some(pid) {
+                    out.push(p);
+                }
+            }
+        }
+    }
+    out
+}
+
+fn alive(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat")).map(|s| !s.rsplit_once(')').map(|(_, r)| r.trim_start().starts_with('Z')).unwrap_or(true)).unwrap_or(false)
+}
+
+/// A host hung in fmi2DoStep dies when the master is killed (SIGKILL: no cleanup in the master).
+#[test]
+fn host_dies_with_the_master() {
+    let Some((dir, ssd)) = shim_system(HANG) else {
+        eprintln!("no C compiler: skipped");
+        return;
+    };
+    let out = dir.path().join("out");
+    let mut master = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["run", ssd.to_str().unwrap(), "-o", out.to_str().unwrap(), "--quiet", "--isolate"])
+        .env("COSIM_FMU_HOST", env!("CARGO_BIN_EXE_cosim-fmu-host"))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // wait until the run hangs at t = 0.5 (its rows up to there are flushed only at the end,
+    // so wait for the two hosts, then a moment)
+    let t0 = Instant::now();
+    let hosts = loop {
+        let c = children(master.id());
+        if c.len() == 2 || t0.elapsed() > Duration::from_secs(20) {
+            break c;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert_eq!(hosts.len(), 2, "the two hosts are running");
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(master.try_wait().unwrap().is_none(), "the master hangs without --step-timeout");
+    master.kill().unwrap();
+    master.wait().unwrap();
+    let t1 = Instant::now();
+    while hosts.iter().any(|&h| alive(h)) && t1.elapsed() < Duration::from_secs(10) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(hosts.iter().all(|&h| !alive(h)), "a host outlived the master");
+}
