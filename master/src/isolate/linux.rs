@@ -104,8 +104,8 @@ fn memfd() -> std::io::Result<OwnedFd> {
 /// How long a waiting side spins before it sleeps on the socket: `$COSIM_ISOLATE_SPIN_US`
 /// microseconds, default 300. It spins with sched_yield, so that a process that has work (the
 /// other side, another FMU's host) gets the core: on two cores a master and two hosts are three
-/// processes, and pure spinning there costs more than it saves (waves-2m: 2.5 s with 10 µs of
-/// pure spinning before yielding, 0.6 s without, docs/reliability.md).
+/// processes, and pure spinning there costs more than it saves (waves-2m to t = 10 s: 2.5 s
+/// with 10 µs of pure spinning before yielding, 0.6 s without; docs/reliability.md).
 fn spin_budget() -> Duration {
     static P: std::sync::OnceLock<Duration> = std::sync::OnceLock::new();
     *P.get_or_init(|| {
