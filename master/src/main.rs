@@ -43,7 +43,7 @@ struct RunArgs {
     #[arg(long, allow_negative_numbers = true)]
     stop: Option<f64>,
     /// Communication step [s]
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     step: Option<f64>,
     #[arg(long, value_enum)]
     scheme: Option<SchemeArg>,
@@ -54,7 +54,7 @@ struct RunArgs {
     #[arg(long)]
     extrapolation: Option<u32>,
     /// Iterated scheme: relative tolerance of the exchanged values (default 1e-6)
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tolerance: Option<f64>,
     /// Iterated scheme: iteration limit per step (default 20)
     #[arg(long)]
@@ -270,6 +270,11 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     // The time settings are checked before any FMU is touched.
     let n_steps = cosim::algorithm::step_count(start, stop, step, a.extrapolation.or(settings.extrapolation).unwrap_or(0))
         .map_err(|e| anyhow!("{}: invalid run settings: {e}", a.system.display()))?;
+    let iterated = matches!(a.scheme, Some(SchemeArg::Iterated)) || (a.scheme.is_none() && settings.scheme.as_deref() == Some("iterated"));
+    if iterated {
+        cosim::algorithm::check_iterated(a.tolerance.or(settings.tolerance).unwrap_or(1e-6), a.max_iterations.or(settings.max_iterations).unwrap_or(20))
+            .map_err(|e| anyhow!("{}: invalid run settings: {e}", a.system.display()))?;
+    }
     if a.every == 0 {
         bail!("--every must be at least 1 (record every N-th communication point)");
     }

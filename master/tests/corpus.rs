@@ -28,21 +28,6 @@ use std::time::{Duration, Instant, SystemTime};
 const DEADLINE: Duration = Duration::from_secs(20);
 /// The deadline for a case with a known hang (a `todo` case), so that the test stays fast.
 const TODO_DEADLINE: Duration = Duration::from_secs(2);
-/// Known finding: `unpack::open_archive` (master/src/import/unpack.rs) opens an archive with
-/// `File::open` before checking that it is a regular file, and open(2) of a FIFO blocks until a
-/// writer appears: `cosim info|check x.fmu`, `cosim check|run sys.ssp`, and a system whose
-/// component source is a FIFO never return (`read_text_file` opens with O_NONBLOCK; the archive
-/// reader does not).
-const FIFO_ARCHIVE: &str = "an archive that is a FIFO hangs in open(2) (unpack::open_archive has no O_NONBLOCK)";
-
-/// Known finding: the iterated scheme's tolerance and iteration limit are not checked
-/// (master/src/main.rs takes `tolerance` and `maxIterations` from the master annotation or the
-/// command line as they are; master/src/algorithm/iterated.rs stops only when every
-/// |y - guess| <= rel_tol * nominal or k >= max_iter). `tolerance="-1"` or `"NaN"` never
-/// converges, so with `maxIterations="4000000000"` a 10-step run does 4e10 iterations: a system
-/// file makes `cosim run` spin for hours. (`step_count` bounds the steps, nothing bounds
-/// steps x iterations.)
-const ITERATION_BOUND: &str = "iterated scheme: tolerance -1/NaN and maxIterations 4e9 are accepted, the run never ends";
 
 /// The address-space bound of each invocation.
 const MEMORY_BYTES: u64 = 4 << 30;
@@ -73,6 +58,7 @@ struct Case {
 
 impl Case {
     /// Marks `cmds` of this case as a known finding (see [`Case::todo`]).
+    #[allow(dead_code)] // no finding is open at the moment; the next one is marked with it
     fn todo(&mut self, cmds: &[&str], note: &str) -> &mut Case {
         for c in cmds {
             let i = CMDS.iter().position(|x| x == c).expect("a command");
@@ -411,7 +397,7 @@ impl Corpus {
             if self.have_fifo {
                 let d = self.dir("fmu-is-a-fifo");
                 assert!(mkfifo(&d.join("x.fmu")));
-                self.fmu_case("fmu-is-a-fifo", d.join("x.fmu"), [Fail, Fail, Fail]).todo(&["info", "check", "run"], FIFO_ARCHIVE);
+                self.fmu_case("fmu-is-a-fifo", d.join("x.fmu"), [Fail, Fail, Fail]);
             }
             self.fmu_case("fmu-is-dev-zero", PathBuf::from("/dev/zero"), [Fail, Fail, Fail]);
         }
@@ -658,7 +644,7 @@ impl Corpus {
             let dir = self.dir("ssd-fifo");
             assert!(mkfifo(&dir.join("sys.ssd")));
             // check and run read the system file through the FIFO-safe reader; info opens it as an archive
-            self.path_case("ssd-fifo", dir.join("sys.ssd"), [Fail, Fail, Fail]).todo(&["info"], FIFO_ARCHIVE);
+            self.path_case("ssd-fifo", dir.join("sys.ssd"), [Fail, Fail, Fail]);
         }
         self.ssd_case("source-dev-zero", &ssd("s", &[("osc1", "/dev/zero")], "", ""), [Fail, Fail, Fail]);
         self.ssd_case("source-directory", &ssd("s", &[("osc1", ".")], "", ""), [Fail, Fail, Fail]);
@@ -669,7 +655,7 @@ impl Corpus {
             let dir = self.dir("source-fifo");
             assert!(mkfifo(&dir.join("f.fmu")));
             std::fs::write(dir.join("sys.ssd"), ssd("s", &[("osc1", "f.fmu")], "", "")).unwrap();
-            self.path_case("source-fifo", dir.join("sys.ssd"), [Fail, Fail, Fail]).todo(&["check", "run"], FIFO_ARCHIVE);
+            self.path_case("source-fifo", dir.join("sys.ssd"), [Fail, Fail, Fail]);
         }
         self.ssd_case("many-components-500", &ssd("many", &(0..500).map(|i| (format!("o{i}"), fmu)).collect::<Vec<_>>().iter().map(|(n, s)| (n.as_str(), *s)).collect::<Vec<_>>(), "", ""), [Fail, Pass, Pass]);
         // master settings; the iterated scheme on two coupled oscillators (with one instance and
@@ -697,10 +683,8 @@ impl Corpus {
             )
         };
         self.ssd_case("linked-baseline", &linked("linked", r#"scheme="iterated""#), [Fail, Pass, Pass]);
-        self.ssd_case("linked-iterated-negative-tolerance", &linked("neg-tol", r#"scheme="iterated" tolerance="-1" maxIterations="4000000000""#), [Fail, Any, Fail])
-            .todo(&["run"], ITERATION_BOUND);
-        self.ssd_case("linked-iterated-nan-tolerance", &linked("nan-tol", r#"scheme="iterated" tolerance="NaN" maxIterations="4000000000""#), [Fail, Any, Fail])
-            .todo(&["run"], ITERATION_BOUND);
+        self.ssd_case("linked-iterated-negative-tolerance", &linked("neg-tol", r#"scheme="iterated" tolerance="-1" maxIterations="4000000000""#), [Fail, Any, Fail]);
+        self.ssd_case("linked-iterated-nan-tolerance", &linked("nan-tol", r#"scheme="iterated" tolerance="NaN" maxIterations="4000000000""#), [Fail, Any, Fail]);
         self.ssd_case("linked-iterated-zero-iterations", &linked("zero-it", r#"scheme="iterated" maxIterations="0""#), [Fail, Pass, Any]);
         self.ssd_case("linked-iqn-ils-negative-tolerance", &linked("iqn", r#"scheme="iterated" acceleration="iqn-ils" tolerance="-1" maxIterations="10000""#), [Fail, Pass, Any]);
         for (name, attrs, inner, want) in [
@@ -771,7 +755,7 @@ impl Corpus {
             if self.have_fifo {
                 let p = self.dir("ssp-fifo").join("sys.ssp");
                 assert!(mkfifo(&p));
-                self.path_case("ssp-fifo", p, [Fail, Fail, Fail]).todo(&["info", "check", "run"], FIFO_ARCHIVE);
+                self.path_case("ssp-fifo", p, [Fail, Fail, Fail]);
             }
         }
         {

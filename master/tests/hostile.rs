@@ -468,3 +468,56 @@ fn closed_stdout_pipe_is_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert_ne!(out.status.code(), Some(101), "{err}");
 }
+
+/// Found by the corpus: an archive that is a FIFO hung `info`, `check` and `run` in open(2)
+/// (a `.fmu`, an `.ssp`, or a component source), leaving temp dirs behind when killed.
+#[test]
+fn archive_that_is_a_fifo_is_refused_not_hang() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("x.fmu");
+    let ssp = dir.path().join("x.ssp");
+    let made = [&fifo, &ssp].iter().all(|p| Command::new("mkfifo").arg(p).status().map(|s| s.success()).unwrap_or(false));
+    if !made {
+        eprintln!("no mkfifo: skipped");
+        return;
+    }
+    std::fs::write(dir.path().join("sys.ssd"), two_instance_ssd("fifo", "x.fmu")).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    for args in [&["info", "x.fmu"][..], &["check", "x.fmu"], &["check", "x.ssp"], &["run", "x.ssp", "--step", "0.01"], &["check", "sys.ssd"]] {
+        let (code, err) = cosim_bounded(dir.path(), args, &[("TMPDIR", tmp.path().to_str().unwrap())], 10).unwrap_or_else(|| panic!("{args:?}: hang"));
+        assert_eq!(code, Some(1), "{args:?}: {err}");
+        assert!(err.contains("not a regular file"), "{args:?}: {err}");
+        assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0, "{args:?}: temp dir left");
+    }
+}
+
+/// Found by the corpus: the iterated scheme took `tolerance="-1"` or `"NaN"` and
+/// `maxIterations="4000000000"` as they were, so a 10-step run iterated for hours.
+#[test]
+fn iterated_scheme_with_bad_tolerance_is_refused_not_endless() {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    std::fs::write(dir.path().join("sys.ssd"), two_instance_ssd("it", "oscillator.fmu")).unwrap();
+    for args in [
+        &["--tolerance", "-1", "--max-iterations", "4000000000"][..],
+        &["--tolerance", "NaN"],
+        &["--max-iterations", "0"],
+        &["--max-iterations", "1001"],
+    ] {
+        let mut a = vec!["run", "sys.ssd", "--quiet", "--scheme", "iterated", "--step", "0.01", "--output", "o"];
+        a.extend_from_slice(args);
+        let (code, err) = cosim_bounded(dir.path(), &a, &[], 20).unwrap_or_else(|| panic!("{args:?}: hang"));
+        assert_eq!(code, Some(1), "{args:?}: {err}");
+        assert!(err.contains("invalid run settings") && err.contains("iterated scheme"), "{args:?}: {err}");
+        assert!(!dir.path().join("o").exists());
+    }
+    // and in-process, through the library: RunConfig::validate refuses the same
+    let cfg = cosim::algorithm::RunConfig {
+        scheme: cosim::algorithm::Scheme::Iterated { rel_tol: f64::NAN, max_iter: 20, acceleration: cosim::algorithm::Acceleration::Aitken },
+        extrapolation: 0,
+        start: 0.0,
+        stop: 1.0,
+        step: 0.1,
+    };
+    assert!(cfg.validate().is_err());
+}

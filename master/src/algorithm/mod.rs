@@ -234,8 +234,26 @@ impl RunConfig {
     /// that both the stepping and the recorder use. The last step is shortened to land on
     /// `stop` unless the span is a whole number of steps (to 1e-9 relative).
     pub fn validate(&self) -> Result<u64, String> {
+        if let Scheme::Iterated { rel_tol, max_iter, .. } = &self.scheme {
+            check_iterated(*rel_tol, *max_iter)?;
+        }
         step_count(self.start, self.stop, self.step, self.extrapolation)
     }
+}
+
+/// The most iterations per step the iterated scheme may be given.
+pub const MAX_ITERATIONS: u32 = 1000;
+
+/// Checks the settings of the iterated scheme: a positive, finite relative tolerance and an
+/// iteration limit in [1, [`MAX_ITERATIONS`]].
+pub fn check_iterated(rel_tol: f64, max_iter: u32) -> Result<(), String> {
+    if !(rel_tol > 0.0 && rel_tol.is_finite()) {
+        return Err(format!("the iterated scheme's tolerance must be a positive number, got {rel_tol}"));
+    }
+    if !(1..=MAX_ITERATIONS).contains(&max_iter) {
+        return Err(format!("the iterated scheme's iteration limit must lie in [1, {MAX_ITERATIONS}], got {max_iter}"));
+    }
+    Ok(())
 }
 
 /// See [`RunConfig::validate`].

@@ -365,6 +365,8 @@ impl Fmu {
                 message: "file not found; check the path (relative paths in a system file are relative to that file)".into(),
             });
         }
+        // Refuse a FIFO, device or directory before anything is created for it.
+        unpack::open_regular(path).map_err(|e| ImportError::Io { path: path.to_path_buf(), message: format!("cannot open the archive: {e}") })?;
         let dir = tempdir::TempDir::new("cosim-fmu")
             .map_err(|e| ImportError::Io { path: std::env::temp_dir(), message: format!("cannot create a temporary directory: {e}") })?;
         unpack::unpack(path, dir.path(), budget)?;

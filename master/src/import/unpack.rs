@@ -19,19 +19,8 @@ pub const MAX_TEXT_BYTES: u64 = 64 << 20;
 /// Reads a text file of at most `max_bytes`, and only if it is a regular file: a FIFO, a device
 /// (`/dev/zero`) or a directory is refused instead of hanging or filling memory.
 pub fn read_text_file(path: &Path, max_bytes: u64) -> std::io::Result<String> {
-    let mut opts = std::fs::OpenOptions::new();
-    opts.read(true);
-    #[cfg(target_os = "linux")]
-    {
-        use std::os::unix::fs::OpenOptionsExt;
-        // O_NONBLOCK: opening a FIFO with no writer returns at once instead of blocking.
-        opts.custom_flags(0o4000);
-    }
-    let f = opts.open(path)?;
+    let f = open_regular(path)?;
     let md = f.metadata()?;
-    if !md.is_file() {
-        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a device, FIFO or directory is not read)"));
-    }
     if md.len() > max_bytes {
         return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, format!("{} bytes, larger than the limit of {max_bytes}", md.len())));
     }
@@ -43,17 +32,27 @@ pub fn read_text_file(path: &Path, max_bytes: u64) -> std::io::Result<String> {
     String::from_utf8(buf).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8 ({e})")))
 }
 
+/// Opens a file for reading only if it is a regular file. The open itself does not block: a
+/// FIFO with no writer would otherwise hang the open (O_NONBLOCK; reads of a regular file are
+/// not affected by it).
+pub fn open_regular(path: &Path) -> std::io::Result<std::fs::File> {
+    let mut opts = std::fs::OpenOptions::new();
+    opts.read(true);
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        opts.custom_flags(0o4000);
+    }
+    let f = opts.open(path)?;
+    if !f.metadata()?.is_file() {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a device, FIFO or directory is not read)"));
+    }
+    Ok(f)
+}
+
 /// Opens an archive for reading, refusing anything but a regular file.
 fn open_archive(archive: &Path) -> Result<std::fs::File, ImportError> {
-    let file = std::fs::File::open(archive).map_err(|e| ImportError::Io {
-        path: archive.to_path_buf(),
-        message: format!("cannot open the archive: {e}"),
-    })?;
-    match file.metadata() {
-        Ok(m) if m.is_file() => Ok(file),
-        Ok(_) => Err(ImportError::Io { path: archive.to_path_buf(), message: "not a regular file; an archive must be a .fmu or .ssp file".into() }),
-        Err(e) => Err(ImportError::Io { path: archive.to_path_buf(), message: format!("cannot open the archive: {e}") }),
-    }
+    open_regular(archive).map_err(|e| ImportError::Io { path: archive.to_path_buf(), message: format!("cannot open the archive: {e}") })
 }
 
 /// The names of the entries of an archive, from its central directory (nothing is unpacked).

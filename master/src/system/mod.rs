@@ -318,6 +318,7 @@ impl SystemFile {
     pub fn load(path: &Path) -> Result<SystemFile, SystemError> {
         let is_ssp = path.extension().map(|e| e.eq_ignore_ascii_case("ssp")).unwrap_or(false);
         if is_ssp {
+            import::unpack::open_regular(path).map_err(|e| file_err(path, format!("cannot open the archive: {e}")))?;
             let dir = import::tempdir::TempDir::new("cosim-ssp")
                 .map_err(|e| file_err(path, format!("cannot create a temporary directory: {e}")))?;
             let mut budget = import::unpack::Limits::default();
