@@ -90,11 +90,16 @@ struct IsolationArgs {
     /// With --isolate: abandon (kill) an isolated FMU whose call does not return within SECONDS
     #[arg(long, value_name = "SECONDS")]
     step_timeout: Option<f64>,
+    /// Confine the processes that run FMU code (Linux Landlock and seccomp): they may write only
+    /// their own unpack folder and open no network socket; implies --isolate for every instance
+    /// unless --isolate names some
+    #[arg(long)]
+    sandbox: bool,
 }
 
 impl IsolationArgs {
     fn options(&self) -> Result<cosim::isolate::Options> {
-        cosim::isolate::Options::from_cli(self.isolate.as_deref(), self.step_timeout).map_err(|e| anyhow!(e))
+        cosim::isolate::Options::from_cli_sandboxed(self.isolate.as_deref(), self.step_timeout, self.sandbox).map_err(|e| anyhow!(e))
     }
 }
 
@@ -225,7 +230,7 @@ fn cmd_check(path: &Path, set: &[String], iso: &cosim::isolate::Options) -> Resu
     if is_fmu(path) {
         if iso.any() {
             let fmu = Fmu::unpack(path)?;
-            drop(cosim::isolate::IsolatedSlave::spawn(&fmu, "check", true, false, iso.call_timeout)?);
+            drop(cosim::isolate::IsolatedSlave::spawn_with(&fmu, "check", true, false, iso.call_timeout, iso.sandbox)?);
             println!("{}: OK (FMI 2.0 Co-Simulation, all functions present, instantiation succeeded in a child process)", path.display());
             return Ok(());
         }

@@ -15,7 +15,9 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 const SHIM: &str = r#"
+#define _GNU_SOURCE
 #include <dlfcn.h>
+#include <sys/socket.h>
 #include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -26,6 +28,22 @@ const SHIM: &str = r#"
 
 static void *real;
 static void *victim; /* the component of the instance named osc2 */
+
+#ifdef REAL_LIB_BESIDE
+/* the real library travels in the archive beside this one (binaries/linux64/real_oscillator.so),
+   so that a sandboxed host, which reads only the unpack folder, can load it */
+static const char *real_path(void) {
+    static char p[4096];
+    Dl_info i;
+    if (!dladdr((void *)&real_path, &i) || !i.dli_fname) abort();
+    snprintf(p, sizeof p, "%s", i.dli_fname);
+    char *s = strrchr(p, '/');
+    if (!s) abort();
+    snprintf(s + 1, sizeof p - (size_t)(s + 1 - p), "real_oscillator.so");
+    return p;
+}
+#define REAL_LIB real_path()
+#endif
 
 static void *sym(const char *name) {
     if (!real) real = dlopen(REAL_LIB, RTLD_NOW | RTLD_LOCAL);
@@ -99,6 +117,11 @@ C fmi2Instantiate(const char *name, int type, const char *guid, const char *uri,
 #if MODE == 5
     if (target) *nowhere = 1;         /* SIGSEGV while instantiating */
 #endif
+#if MODE == 6
+    /* tries to leave its folder: a file in the user's space, and a network socket */
+    { FILE *e = fopen(ESCAPE_PATH, "w"); if (e) { fputs("escaped", e); fclose(e); } }
+    { int so = socket(AF_INET, SOCK_DGRAM, 0); if (so >= 0) abort(); }
+#endif
     C c = f(name, type, guid, uri, cb, vis, log);
     if (target) victim = c;
     return c;
@@ -117,6 +140,7 @@ const ABORT: u32 = 2;
 const BUS: u32 = 3;
 const HANG: u32 = 4;
 const SEGV_IN_INSTANTIATE: u32 = 5;
+const ESCAPE: u32 = 6;
 
 /// The oscillator FMU whose binary is the shim in `mode` (0: well-behaved forwarding). None
 /// when no C compiler is available.
@@ -386,4 +410,70 @@ fn host_dies_with_the_master() {
         std::thread::sleep(Duration::from_millis(20));
     }
     assert!(hosts.iter().all(|&h| !alive(h)), "a host outlived the master");
+}
+
+/// The shim in ESCAPE mode, carrying the real oscillator library inside the archive (a sandboxed
+/// host reads nothing outside the unpack folder); at fmi2Instantiate it writes `escape` and
+/// opens a UDP socket, and aborts if the socket opened.
+fn escaping_fmu(dir: &Path, escape: &Path) -> Option<PathBuf> {
+    let src = dir.join("escape.c");
+    std::fs::write(&src, SHIM).unwrap();
+    let lib = dir.join("escape.so");
+    let ok = Command::new("cc")
+        .args(["-shared", "-fPIC", "-O1", "-o"])
+        .arg(&lib)
+        .arg(&src)
+        .arg(format!("-DMODE={ESCAPE}"))
+        .arg("-DREAL_LIB_BESIDE")
+        .arg(format!("-DESCAPE_PATH=\"{}\"", escape.display()))
+        .arg("-ldl")
+        .status()
+        .map(|s| s.success())
+        .unwrap_or(false);
+    if !ok {
+        return None;
+    }
+    let md = oscillator::fmu::OscillatorFmu::model_description().to_xml();
+    let out = dir.join("escape.fmu");
+    let real = std::fs::read(oscillator_library()).unwrap();
+    let extra = vec![(format!("binaries/{}/real_oscillator.so", fmi2::package::platform_folder()), real)];
+    fmi2::package::write_fmu(&out, &md, &lib, "oscillator", "<html><body>escape</body></html>", &extra).unwrap();
+    Some(out)
+}
+
+/// The sandbox (issue: hostile input, deliverable 4): an FMU that tries to write into the
+/// user's space and to open a socket is stopped by `--sandbox`, and the run still succeeds;
+/// without the sandbox the same FMU escapes (so the test can tell the two apart).
+#[test]
+fn sandboxed_fmu_cannot_write_outside_its_folder_or_open_a_socket() {
+    if cosim::sandbox::landlock_abi() < 1 {
+        eprintln!("no Landlock in this kernel: skipped");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let home_like = tempfile::tempdir().unwrap();
+    let escape = home_like.path().join("escaped.txt");
+    let Some(fmu) = escaping_fmu(dir.path(), &escape) else {
+        eprintln!("no C compiler: skipped");
+        return;
+    };
+    let ssd = dir.path().join("sys.ssd");
+    std::fs::write(&ssd, two_oscillators(fmu.file_name().unwrap().to_str().unwrap(), "gauss-seidel", 0)).unwrap();
+    let run = |extra: &[&str], out: &str| {
+        let mut a = vec!["run", ssd.to_str().unwrap(), "--quiet", "--stop", "0.2", "--output"];
+        let o = dir.path().join(out);
+        a.push(o.to_str().unwrap());
+        a.extend_from_slice(extra);
+        let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(&a).output().unwrap();
+        (r.status.code(), String::from_utf8_lossy(&r.stderr).into_owned(), o)
+    };
+    let (code, err, out) = run(&["--sandbox"], "sandboxed");
+    assert_eq!(code, Some(0), "{err}");
+    assert!(!escape.exists(), "the sandboxed FMU wrote {}", escape.display());
+    assert!(out.join("results.csv").is_file());
+    // the same FMU isolated but not sandboxed: it writes the file, opens the socket and aborts
+    let (code, err, _) = run(&["--isolate"], "free");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("SIGABRT") && err.contains("fmi2Instantiate"), "{err}");
+    assert!(escape.exists(), "without the sandbox the FMU should have escaped: the test would prove nothing");
 }

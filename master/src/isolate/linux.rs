@@ -498,6 +498,14 @@ impl IsolatedSlave {
     /// Starts the host for `fmu` (unpacked, binary not necessarily loaded here) and creates the
     /// instance in it. Errors name the FMU file like the in-process import does.
     pub fn spawn(fmu: &Fmu, instance: &str, quiet: bool, logging_on: bool, timeout: Option<Duration>) -> Result<IsolatedSlave, ImportError> {
+        Self::spawn_with(fmu, instance, quiet, logging_on, timeout, false)
+    }
+
+    /// As [`IsolatedSlave::spawn`]; with `sandbox` the host confines itself
+    /// ([`crate::sandbox::confine`]: reads and writes beneath the FMU's unpack folder, system
+    /// library folders read-only, no network) before it loads the FMU's binary, and refuses to
+    /// run the FMU where the kernel enforces no Landlock.
+    pub fn spawn_with(fmu: &Fmu, instance: &str, quiet: bool, logging_on: bool, timeout: Option<Duration>, sandbox: bool) -> Result<IsolatedSlave, ImportError> {
         let shown = fmu.path.clone();
         let io_err = |what: &str, e: std::io::Error| ImportError::Instantiate { path: shown.clone(), message: format!("{instance}: cannot {what} for --isolate: {e}") };
         let fd = memfd().map_err(|e| io_err("create the shared memory", e))?;
@@ -506,6 +514,11 @@ impl IsolatedSlave {
         let host = host_executable();
         let mut cmd = Command::new(&host);
         cmd.arg(fmu.dir.path()).arg(&shown).stdin(Stdio::from(OwnedFd::from(child_end))).stdout(Stdio::inherit()).stderr(Stdio::inherit());
+        if sandbox {
+            cmd.env(SANDBOX_ENV, "1").env("TMPDIR", fmu.dir.path());
+        } else {
+            cmd.env_remove(SANDBOX_ENV);
+        }
         let raw = fd.as_raw_fd();
         // SAFETY: getpid has no preconditions.
         let master_pid = unsafe { libc::getpid() };
@@ -1123,6 +1136,9 @@ struct Host {
 
 /// The host process: `cosim-fmu-host <unpacked FMU directory> <FMU path for messages>`, with the
 /// shared memory region as fd 3 and the wake-up pipes as stdin and stdout. Returns the exit code.
+/// Tells the host to confine itself before it loads the FMU.
+const SANDBOX_ENV: &str = "COSIM_FMU_HOST_SANDBOX";
+
 pub fn host_main() -> i32 {
     let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
     if args.len() != 3 {
@@ -1155,6 +1171,22 @@ pub fn host_main() -> i32 {
     };
     // SAFETY: descriptor 2 is open (stderr), 1 is replaced.
     unsafe { libc::dup2(2, 1) };
+    if std::env::var_os(SANDBOX_ENV).is_some() {
+        // Before any FMU code is loaded: the FMU may read and write its own unpack folder (its
+        // resources, and TMPDIR points there), read the system's library folders, and nothing else.
+        let dir = PathBuf::from(&args[1]);
+        match crate::sandbox::confine(std::slice::from_ref(&dir), std::slice::from_ref(&dir)) {
+            Ok(c) if c.landlock != "none" => {}
+            Ok(c) => {
+                eprintln!("cosim-fmu-host: --sandbox: this kernel enforces no Landlock ({c}); the FMU is not run unconfined");
+                return 3;
+            }
+            Err(e) => {
+                eprintln!("cosim-fmu-host: --sandbox: {e}; the FMU is not run unconfined");
+                return 3;
+            }
+        }
+    }
     let mut host = Host { dir: PathBuf::from(&args[1]), shown: PathBuf::from(&args[2]), inst: None, vrs: Vec::new(), f: Vec::new(), i: Vec::new(), b: Vec::new() };
     let mut seq = 0u32;
     let mut req = Vec::new();

@@ -56,6 +56,8 @@ pub struct Options {
     pub names: Vec<String>,
     /// Abandon (kill) an isolated instance whose call does not return within this time.
     pub call_timeout: Option<Duration>,
+    /// Confine each host process ([`crate::sandbox`]) before it loads the FMU's binary.
+    pub sandbox: bool,
 }
 
 impl Options {
@@ -67,6 +69,14 @@ impl Options {
     /// From the command line: `--isolate` (`Some(empty)`: all), `--isolate=a,b` (those), absent
     /// (`None`: none); `--step-timeout` in seconds.
     pub fn from_cli(isolate: Option<&[String]>, step_timeout: Option<f64>) -> Result<Options, String> {
+        Self::from_cli_sandboxed(isolate, step_timeout, false)
+    }
+
+    /// As [`Options::from_cli`]; `sandbox` (`--sandbox`) confines the hosts, and without
+    /// `--isolate` it isolates every instance (the sandbox applies to host processes only).
+    pub fn from_cli_sandboxed(isolate: Option<&[String]>, step_timeout: Option<f64>, sandbox: bool) -> Result<Options, String> {
+        let all_by_sandbox: [String; 0] = [];
+        let isolate = if sandbox && isolate.is_none() { Some(&all_by_sandbox[..]) } else { isolate };
         let names: Vec<String> = isolate.unwrap_or(&[]).iter().map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
         let call_timeout = match step_timeout {
             None => None,
@@ -76,7 +86,7 @@ impl Options {
         if call_timeout.is_some() && isolate.is_none() {
             return Err("--step-timeout needs --isolate: only a call in a child process can be abandoned (use --isolate for all instances, or --isolate=NAME,… for some)".into());
         }
-        Ok(Options { all: isolate.is_some() && names.is_empty(), names, call_timeout })
+        Ok(Options { all: isolate.is_some() && names.is_empty(), names, call_timeout, sandbox })
     }
 
     /// Whether any instance is isolated.
@@ -112,6 +122,9 @@ mod unsupported {
     impl IsolatedSlave {
         pub fn spawn(fmu: &Fmu, _instance: &str, _quiet: bool, _logging_on: bool, _timeout: Option<Duration>) -> Result<IsolatedSlave, ImportError> {
             Err(ImportError::Instantiate { path: fmu.path.clone(), message: "--isolate needs Linux".into() })
+        }
+        pub fn spawn_with(fmu: &Fmu, instance: &str, quiet: bool, logging_on: bool, timeout: Option<Duration>, _sandbox: bool) -> Result<IsolatedSlave, ImportError> {
+            Self::spawn(fmu, instance, quiet, logging_on, timeout)
         }
         pub fn pid(&self) -> u32 {
             match *self {}

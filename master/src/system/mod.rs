@@ -774,7 +774,7 @@ impl LoadedSystem {
         if instantiate {
             for (i, (c, f)) in file.components.iter().zip(&fmus).enumerate() {
                 if isolate.covers(&c.name) {
-                    isolated.push((i, crate::isolate::IsolatedSlave::spawn(f, &c.name, quiet, !quiet, isolate.call_timeout)?));
+                    isolated.push((i, crate::isolate::IsolatedSlave::spawn_with(f, &c.name, quiet, !quiet, isolate.call_timeout, isolate.sandbox)?));
                 } else {
                     instances.push(f.instantiate(&c.name, quiet, !quiet)?);
                 }
