@@ -42,6 +42,12 @@ fn budget_in_place() -> bool {
 }
 
 /// What the driver needs to know about this FMU.
+/// `COSIM_FUZZ_SCALE=N` multiplies the fixed budget (calls or cases) for a longer campaign
+/// run by hand; CI runs the default of 1.
+fn fuzz_scale() -> u32 {
+    std::env::var("COSIM_FUZZ_SCALE").ok().and_then(|s| s.parse().ok()).filter(|&n| n >= 1).unwrap_or(1)
+}
+
 fn spec() -> Spec {
     assert!(
         budget_in_place(),
@@ -50,7 +56,7 @@ fn spec() -> Spec {
     Spec {
         name: "riser_platform",
         seed: 0x5153_e800_0000_0001,
-        calls: 20_000,
+        calls: 20_000 * fuzz_scale() as usize,
         hostile_parameters: true,
         huge_steps: true,
         restore_corrupted_states: true,
@@ -789,7 +795,7 @@ impl Driver {
     fn run(&mut self) {
         let t0 = Instant::now();
         while (self.tally.calls as usize) < self.spec.calls {
-            assert!(t0.elapsed() < TOTAL_LIMIT, "{}: {} calls not done after {:?}", self.spec.name, self.spec.calls, TOTAL_LIMIT);
+            assert!(t0.elapsed() < TOTAL_LIMIT * fuzz_scale(), "{}: {} calls not done after {:?}", self.spec.name, self.spec.calls, TOTAL_LIMIT);
             let r = self.rng.below(1000);
             if self.insts.is_empty() || (r < 15 && self.insts.len() < 3) {
                 self.instantiate();

@@ -18,11 +18,17 @@ use dat_tensioner::fmu::fmi2_exports::*;
 use dat_tensioner::fmu::TensionerFmu as M;
 
 /// What the driver needs to know about this FMU.
+/// `COSIM_FUZZ_SCALE=N` multiplies the fixed budget (calls or cases) for a longer campaign
+/// run by hand; CI runs the default of 1.
+fn fuzz_scale() -> u32 {
+    std::env::var("COSIM_FUZZ_SCALE").ok().and_then(|s| s.parse().ok()).filter(|&n| n >= 1).unwrap_or(1)
+}
+
 fn spec() -> Spec {
     Spec {
         name: "dat_tensioner",
         seed: 0x7e45_10e8_0000_0001,
-        calls: 20_000,
+        calls: 20_000 * fuzz_scale() as usize,
         // Any parameter value and any step size may be tried: the tensioner validates its
         // parameters at initialization and bounds the sub-steps of one fmi2DoStep.
         hostile_parameters: true,
@@ -763,7 +769,7 @@ impl Driver {
     fn run(&mut self) {
         let t0 = Instant::now();
         while (self.tally.calls as usize) < self.spec.calls {
-            assert!(t0.elapsed() < TOTAL_LIMIT, "{}: {} calls not done after {:?}", self.spec.name, self.spec.calls, TOTAL_LIMIT);
+            assert!(t0.elapsed() < TOTAL_LIMIT * fuzz_scale(), "{}: {} calls not done after {:?}", self.spec.name, self.spec.calls, TOTAL_LIMIT);
             let r = self.rng.below(1000);
             if self.insts.is_empty() || (r < 15 && self.insts.len() < 3) {
                 self.instantiate();
