@@ -5,11 +5,14 @@
 //! - [`slave`]: the slave interface ([`slave::Slave`], values, errors, capabilities) that the
 //!   importer implements and the algorithms use.
 //! - [`algorithm`]: coupling schemes over an abstract [`slave::Slave`].
+//! - [`execution`]: one run of a system (settings validated first, load, initialize, run, run.json),
+//!   as the CLI and any program use it.
 //! - [`isolate`]: FMU instances in child processes (`--isolate`), as a [`algorithm::Slave`].
 //! - [`output`]: CSV results, the JSON run record, plots.
 //! - [`sandbox`]: Landlock and seccomp confinement of the process that runs FMU code.
 
 pub mod algorithm;
+pub mod execution;
 pub mod import;
 pub mod isolate;
 pub mod output;

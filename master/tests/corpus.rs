@@ -685,20 +685,20 @@ impl Corpus {
         self.ssd_case("linked-baseline", &linked("linked", r#"scheme="iterated""#), [Fail, Pass, Pass]);
         self.ssd_case("linked-iterated-negative-tolerance", &linked("neg-tol", r#"scheme="iterated" tolerance="-1" maxIterations="4000000000""#), [Fail, Any, Fail]);
         self.ssd_case("linked-iterated-nan-tolerance", &linked("nan-tol", r#"scheme="iterated" tolerance="NaN" maxIterations="4000000000""#), [Fail, Any, Fail]);
-        self.ssd_case("linked-iterated-zero-iterations", &linked("zero-it", r#"scheme="iterated" maxIterations="0""#), [Fail, Pass, Any]);
-        self.ssd_case("linked-iqn-ils-negative-tolerance", &linked("iqn", r#"scheme="iterated" acceleration="iqn-ils" tolerance="-1" maxIterations="10000""#), [Fail, Pass, Any]);
+        self.ssd_case("linked-iterated-zero-iterations", &linked("zero-it", r#"scheme="iterated" maxIterations="0""#), [Fail, Fail, Fail]);
+        self.ssd_case("linked-iqn-ils-negative-tolerance", &linked("iqn", r#"scheme="iterated" acceleration="iqn-ils" tolerance="-1" maxIterations="10000""#), [Fail, Fail, Fail]);
         for (name, attrs, inner, want) in [
-            ("master-unknown-scheme", r#"scheme="quantum""#, "", [Fail, Pass, Fail]),
-            ("master-extrapolation-huge", r#"extrapolation="4294967295""#, "", [Fail, Pass, Fail]),
+            ("master-unknown-scheme", r#"scheme="quantum""#, "", [Fail, Fail, Fail]),
+            ("master-extrapolation-huge", r#"extrapolation="4294967295""#, "", [Fail, Fail, Fail]),
             ("master-extrapolation-overflow", r#"extrapolation="99999999999""#, "", [Fail, Fail, Fail]),
             ("master-step-nan", r#"step="NaN""#, "", [Fail, Pass, Pass]),
-            ("master-tolerance-nan", r#"scheme="iterated" tolerance="NaN" maxIterations="1000""#, "", [Fail, Pass, Any]),
-            ("master-iterated-negative-tolerance", r#"scheme="iterated" tolerance="-1" maxIterations="4000000000""#, "", [Fail, Pass, Any]),
-            ("master-order-unknown", r#"scheme="gauss-seidel" order="ghost""#, "", [Fail, Pass, Fail]),
+            ("master-tolerance-nan", r#"scheme="iterated" tolerance="NaN" maxIterations="1000""#, "", [Fail, Fail, Fail]),
+            ("master-iterated-negative-tolerance", r#"scheme="iterated" tolerance="-1" maxIterations="4000000000""#, "", [Fail, Fail, Fail]),
+            ("master-order-unknown", r#"scheme="gauss-seidel" order="ghost""#, "", [Fail, Fail, Fail]),
             ("master-order-duplicate", r#"scheme="gauss-seidel" order="osc1 osc1""#, "", [Fail, Pass, Any]),
-            ("master-acceleration-unknown", r#"scheme="iterated" acceleration="warp""#, "", [Fail, Pass, Fail]),
+            ("master-acceleration-unknown", r#"scheme="iterated" acceleration="warp""#, "", [Fail, Fail, Fail]),
             ("master-check-unknown", "", r#"<cosim:ConsistencyCheck a="osc1.nope" b="osc1.x"/>"#, [Fail, Any, Fail]),
-            ("master-check-tolerance-nan", "", r#"<cosim:ConsistencyCheck a="osc1.x" b="osc1.x" relativeTolerance="NaN"/>"#, [Fail, Any, Any]),
+            ("master-check-tolerance-nan", "", r#"<cosim:ConsistencyCheck a="osc1.x" b="osc1.x" relativeTolerance="NaN"/>"#, [Fail, Fail, Fail]),
             ("master-bond-unknown", "", r#"<cosim:PowerBond name="b" forceOutput="osc1.nope" forceInput="osc1.force" velocityOutput="osc1.v" velocityInput="osc1.v"/>"#, [Fail, Any, Fail]),
             ("master-bond-integer", "", r#"<cosim:PowerBond name="b" forceOutput="osc1.mode" forceInput="osc1.force" velocityOutput="osc1.v" velocityInput="osc1.v"/>"#, [Fail, Any, Fail]),
         ] {
@@ -999,7 +999,8 @@ fn outcome_problem(want: Want, outcome: &Outcome, stderr: &str) -> Option<String
 
 fn args_for(cmd: &str, input: &Path) -> Vec<String> {
     let mut a = vec![cmd.to_string(), input.display().to_string()];
-    if cmd == "run" {
+    // `check` takes the options of `run` and reports what `run` would hit with them
+    if cmd == "run" || cmd == "check" {
         a.extend(["--step", "0.01", "--stop", "0.1"].map(String::from));
     }
     a

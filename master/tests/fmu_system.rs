@@ -411,3 +411,60 @@ fn plot_follows_the_systems_plot_description() {
     let (ok, stdout, _) = cosim(&["plot", out2.to_str().unwrap()]);
     assert!(ok && stdout.contains("all.png"), "{stdout}");
 }
+
+/// `cosim check` is `run` without the stepping (it used to say OK for systems that `run` then
+/// rejected: a parameter the FMU refuses at initialization, a broken consistency check, bad
+/// settings): for each defect both refuse, with the same message.
+#[test]
+fn check_refuses_what_run_refuses() {
+    let fx = fixture();
+    let broken_check = fixture_with(|f| two_oscillator_ssd(f, &[], &[]).replace(r#"b="osc1.x0""#, r#"b="osc2.x0""#));
+    let ssd = fx.ssd.to_str().unwrap().to_string();
+    let cases: Vec<(&str, Vec<String>)> = vec![
+        ("parameter refused at initialization", vec![ssd.clone(), "--set".into(), "osc1.mass=-1".into()]),
+        ("broken consistency", vec![broken_check.ssd.to_str().unwrap().into()]),
+        ("zero step", vec![ssd.clone(), "--step".into(), "0".into()]),
+        ("negative step", vec![ssd.clone(), "--step".into(), "-0.001".into()]),
+        ("extrapolation order", vec![ssd.clone(), "--extrapolation".into(), "3".into()]),
+        ("unknown order", vec![ssd.clone(), "--order".into(), "ghost".into()]),
+        ("tolerance", vec![ssd.clone(), "--scheme".into(), "iterated".into(), "--tolerance".into(), "-1".into()]),
+        ("iterations", vec![ssd.clone(), "--scheme".into(), "iterated".into(), "--max-iterations".into(), "0".into()]),
+        ("stop before start", vec![ssd.clone(), "--stop".into(), "-8".into()]),
+        ("every", vec![ssd.clone(), "--every".into(), "0".into()]),
+        ("no variable", vec![ssd.clone(), "--vars".into(), "nothing.*".into()]),
+    ];
+    for (what, args) in cases {
+        let mut run_args: Vec<&str> = vec!["run"];
+        run_args.extend(args.iter().map(String::as_str));
+        let out = fx.dir.path().join("never");
+        run_args.extend(["--quiet", "--output", out.to_str().unwrap()]);
+        let (run_ok, _, run_err) = cosim(&run_args);
+        let mut check_args: Vec<&str> = vec!["check"];
+        check_args.extend(args.iter().map(String::as_str));
+        let (check_ok, stdout, check_err) = cosim(&check_args);
+        assert!(!run_ok, "{what}: run accepted it");
+        assert!(!check_ok, "{what}: check said OK: {stdout}");
+        let last = |e: &str| e.trim().lines().last().unwrap_or("").to_string();
+        assert_eq!(last(&check_err), last(&run_err), "{what}");
+        assert!(!out.exists(), "{what}: a refused run wrote its output folder");
+    }
+    // and a good system is OK for both
+    let (ok, stdout, err) = cosim(&["check", &ssd]);
+    assert!(ok && stdout.contains("OK") && stdout.contains("initialized"), "{stdout} {err}");
+}
+
+/// The execution layer is the CLI's: a program that runs a system through
+/// `cosim::execution` gets the CLI's results byte for byte.
+#[test]
+fn library_run_equals_cli_run() {
+    use cosim::execution::{Execution, RunOptions};
+    let fx = fixture();
+    let lib_out = fx.dir.path().join("lib");
+    let opts = RunOptions { output: Some(lib_out.clone()), quiet: true, ..RunOptions::default() };
+    let report = Execution::load(&fx.ssd, opts).unwrap().initialize().unwrap().run(&mut |_| {}).unwrap();
+    assert_eq!(report.stats.steps, report.settings.n_steps);
+    let cli_out = fx.dir.path().join("cli");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", cli_out.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    assert_eq!(std::fs::read(lib_out.join("results.csv")).unwrap(), std::fs::read(cli_out.join("results.csv")).unwrap());
+}

@@ -39,6 +39,7 @@ fn two_instance_ssd(name: &str, fmu: &str) -> String {
 <ssd:Component name="osc1" source="{fmu}" type="application/x-fmu-sharedlibrary"/>
 </ssd:Elements></ssd:System>
 <ssd:DefaultExperiment startTime="0" stopTime="0.1"/>
+<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master"><cosim:Master xmlns:cosim="urn:org.riser-cosim:master" step="0.01"/></ssc:Annotation></ssd:Annotations>
 </ssd:SystemStructureDescription>
 "#
     )

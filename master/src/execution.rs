@@ -1,0 +1,427 @@
+//! The execution layer: one run of a system, as the CLI, a sweep or any Rust program asks for it.
+//!
+//! ```no_run
+//! use cosim::execution::{Execution, RunOptions};
+//! let opts = RunOptions { stop: Some(30.0), output: Some("out/calm".into()), ..RunOptions::default() };
+//! let report = Execution::load("examples/calm-disconnect.ssd".as_ref(), opts)?.initialize()?.run(&mut |_| {})?;
+//! println!("{} rows in {}", report.rows, report.csv_path.display());
+//! # Ok::<(), cosim::execution::ExecError>(())
+//! ```
+//!
+//! The stages are the ones a user sees:
+//!
+//! 1. [`Execution::load`] reads the system file and **validates every setting before any FMU is
+//!    touched** ([`resolve`]: times, step count, scheme, acceleration, tolerance, iteration limit,
+//!    extrapolation, decimation), then unpacks, loads and instantiates the FMUs, applies the
+//!    values and `--set` overrides, and resolves everything that names a variable (Gauss–Seidel
+//!    order, recorded columns, power bonds, consistency checks).
+//! 2. [`Execution::initialize`] runs the FMI initialization and the static consistency checks.
+//!    `cosim check` stops here: it is `run` without the stepping.
+//! 3. [`Initialized::run`] creates the output folder, steps to the stop time with the recorder and
+//!    the power bonds observing, and writes `run.json`, also when the run fails part-way.
+//!
+//! There is one step count ([`crate::algorithm::step_count`]), computed in stage 1 and used by the
+//! stepping and the recorder alike.
+
+use crate::algorithm::{step_count, Acceleration, Coupling, RunConfig, RunError, RunStats, Scheme, StepInfo, VarType, Watch};
+use crate::import::ImportError;
+use crate::isolate;
+use crate::output::{self, BondAccumulator, Column, Recorder};
+use crate::system::{var_type, ConsistencyCheck, LoadedSystem, ResolvedVar, SystemError, SystemFile};
+use fmi2::description::Causality;
+use std::path::{Path, PathBuf};
+
+/// The largest results file a run may set out to write (estimated before the run).
+pub const MAX_RESULT_BYTES: f64 = 100e9;
+
+/// What a run is asked to do; every field left at its default takes the system file's setting,
+/// then the master's default.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    /// "jacobi", "gauss-seidel" or "iterated".
+    pub scheme: Option<String>,
+    /// Gauss–Seidel order (instance names).
+    pub order: Vec<String>,
+    pub extrapolation: Option<u32>,
+    pub tolerance: Option<f64>,
+    pub max_iterations: Option<u32>,
+    /// "none", "aitken" or "iqn-ils".
+    pub acceleration: Option<String>,
+    /// `instance.variable=value` overrides.
+    pub set: Vec<String>,
+    /// Globs of the recorded columns (empty: every input and output).
+    pub vars: Vec<String>,
+    /// Record every N-th communication point (and the last).
+    pub every: u64,
+    pub quiet: bool,
+    /// Run even when a consistency check fails.
+    pub skip_checks: bool,
+    pub isolate: isolate::Options,
+    /// Results folder; default `out/<system name>`.
+    pub output: Option<PathBuf>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            start: None,
+            stop: None,
+            step: None,
+            scheme: None,
+            order: vec![],
+            extrapolation: None,
+            tolerance: None,
+            max_iterations: None,
+            acceleration: None,
+            set: vec![],
+            vars: vec![],
+            every: 1,
+            quiet: false,
+            skip_checks: false,
+            isolate: isolate::Options::none(),
+            output: None,
+        }
+    }
+}
+
+/// Why a run could not be set up or did not complete. Each message names the file or setting
+/// and what to do.
+#[derive(Debug, thiserror::Error)]
+pub enum ExecError {
+    #[error(transparent)]
+    System(#[from] SystemError),
+    #[error(transparent)]
+    Import(#[from] ImportError),
+    /// A setting that cannot work (checked before any FMU is touched where it can be).
+    #[error("{0}")]
+    Settings(String),
+    /// Static consistency checks failed after initialization (each message names the fix).
+    #[error("{} consistency check(s) failed (use --skip-checks to run anyway): {}", .0.len(), .0.join("; "))]
+    Consistency(Vec<String>),
+    #[error("initialization failed {0}")]
+    Initialization(RunError),
+    #[error("{0}")]
+    Io(String),
+    /// The run failed part-way; what was computed is kept.
+    #[error("run failed {error}; results up to t = {last_time} s were kept in {} and {}", csv.display(), json.display())]
+    Run { error: RunError, last_time: f64, csv: PathBuf, json: PathBuf },
+}
+
+/// The settings of a run, resolved from the options, the system file and the defaults, and
+/// checked: nothing here can make the stepping fail or run away.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+    /// The number of communication steps (the last one may be shorter).
+    pub n_steps: u64,
+    pub scheme: String,
+    pub order: Vec<String>,
+    pub extrapolation: u32,
+    pub tolerance: f64,
+    pub max_iterations: u32,
+    pub acceleration: Acceleration,
+    pub every: u64,
+}
+
+/// Resolves and validates the settings of a run of `file` (no FMU is touched).
+pub fn resolve(file: &SystemFile, o: &RunOptions) -> Result<Settings, ExecError> {
+    let f = file.path.display();
+    let ms = &file.settings;
+    let start = o.start.or(file.start_time).unwrap_or(0.0);
+    let stop = o
+        .stop
+        .or(file.stop_time)
+        .ok_or_else(|| ExecError::Settings(format!("{f}: no stop time; give --stop or a <ssd:DefaultExperiment stopTime=…/>")))?;
+    let step = o
+        .step
+        .or(ms.step)
+        .ok_or_else(|| ExecError::Settings(format!("{f}: no communication step; give --step or step=… in the master annotation")))?;
+    let extrapolation = o.extrapolation.or(ms.extrapolation).unwrap_or(0);
+    let invalid = |e: String| ExecError::Settings(format!("{f}: invalid run settings: {e}"));
+    let n_steps = step_count(start, stop, step, extrapolation).map_err(invalid)?;
+    let scheme = o.scheme.clone().or_else(|| ms.scheme.clone()).unwrap_or_else(|| "gauss-seidel".into());
+    let from_cli = o.scheme.is_some();
+    if !matches!(scheme.as_str(), "jacobi" | "gauss-seidel" | "iterated") {
+        return Err(ExecError::Settings(if from_cli {
+            format!("unknown scheme '{scheme}'; use jacobi, gauss-seidel or iterated")
+        } else {
+            format!("{f}: unknown scheme '{scheme}' in the master annotation; use jacobi, gauss-seidel or iterated")
+        }));
+    }
+    let acceleration = match o.acceleration.as_deref().or(ms.acceleration.as_deref()) {
+        Some("none") => Acceleration::None,
+        // Aitken by default: on the riser/tensioner system IQN-ILS diverges at the end-stop hits
+        // (docs/coupling-study.md), Aitken converges there.
+        Some("aitken") | None => Acceleration::Aitken,
+        Some("iqn-ils") => Acceleration::IqnIls,
+        Some(other) => {
+            return Err(ExecError::Settings(if o.acceleration.is_some() {
+                format!("unknown acceleration '{other}'; use none, aitken or iqn-ils")
+            } else {
+                format!("{f}: unknown acceleration '{other}' in the master annotation; use none, aitken or iqn-ils")
+            }))
+        }
+    };
+    let tolerance = o.tolerance.or(ms.tolerance).unwrap_or(1e-6);
+    let max_iterations = o.max_iterations.or(ms.max_iterations).unwrap_or(20);
+    if scheme == "iterated" {
+        crate::algorithm::check_iterated(tolerance, max_iterations).map_err(invalid)?;
+    }
+    if o.every == 0 {
+        return Err(ExecError::Settings("--every must be at least 1 (record every N-th communication point)".into()));
+    }
+    for c in &ms.checks {
+        if !(c.relative_tolerance >= 0.0 && c.relative_tolerance.is_finite()) {
+            return Err(ExecError::Settings(format!(
+                "{f}: consistency check of {} against {}: relativeTolerance = {} must be a finite number ≥ 0",
+                c.a, c.b, c.relative_tolerance
+            )));
+        }
+    }
+    let order = if o.order.is_empty() { ms.order.clone() } else { o.order.clone() };
+    Ok(Settings { start, stop, step, n_steps, scheme, order, extrapolation, tolerance, max_iterations, acceleration, every: o.every })
+}
+
+/// A loaded system with its resolved run: stage 1.
+pub struct Execution {
+    pub sys: LoadedSystem,
+    pub settings: Settings,
+    pub scheme: Scheme,
+    pub options: RunOptions,
+    columns: Vec<Column>,
+    bonds: Vec<BondAccumulator>,
+    watch: Watch,
+    checks: Vec<(ConsistencyCheck, ResolvedVar, ResolvedVar)>,
+}
+
+impl Execution {
+    /// Reads `path`, validates the settings, loads and instantiates the FMUs and resolves every
+    /// name (see the module documentation).
+    pub fn load(path: &Path, options: RunOptions) -> Result<Execution, ExecError> {
+        let file = SystemFile::load(path)?;
+        let settings = resolve(&file, &options)?;
+        let sys = LoadedSystem::load_with(file, &options.set, options.quiet, true, &options.isolate)?;
+        let names = sys.names();
+        let index_of = |n: &str| -> Result<usize, ExecError> {
+            names.iter().position(|x| x == n).ok_or_else(|| {
+                ExecError::Settings(format!("Gauss–Seidel order names '{n}', which is not an instance (instances: {})", names.join(", ")))
+            })
+        };
+        let scheme = match settings.scheme.as_str() {
+            "jacobi" => Scheme::Jacobi,
+            "gauss-seidel" => Scheme::GaussSeidel { order: settings.order.iter().map(|n| index_of(n)).collect::<Result<_, _>>()? },
+            _ => Scheme::Iterated { rel_tol: settings.tolerance, max_iter: settings.max_iterations, acceleration: settings.acceleration },
+        };
+        // recorded columns
+        let mut columns = Vec::new();
+        for (i, f) in sys.fmus.iter().enumerate() {
+            for v in &f.description.model_variables {
+                let header = format!("{}.{}", names[i], v.name);
+                let default = matches!(v.causality, Causality::Output | Causality::Input);
+                let chosen = if options.vars.is_empty() { default } else { v.causality != Causality::Independent && output::selected(&options.vars, &header) };
+                if chosen {
+                    columns.push(Column { header, slave: i, vr: v.value_reference, ty: var_type(v) });
+                }
+            }
+        }
+        if columns.is_empty() {
+            return Err(ExecError::Settings(format!("--vars {:?} selects no variable; use globs like 'riser.*' or '*.p'", options.vars)));
+        }
+        let est_bytes = (settings.n_steps / settings.every + 2) as f64 * (columns.len() + 1) as f64 * 24.0;
+        if est_bytes > MAX_RESULT_BYTES {
+            return Err(ExecError::Settings(format!(
+                "the results would take about {:.0} GB ({} rows of {} columns); record fewer rows (--every) or columns (--vars), or use a larger --step",
+                est_bytes / 1e9,
+                settings.n_steps / settings.every + 1,
+                columns.len() + 1
+            )));
+        }
+        // every variable an observer reads, read once per step
+        let mut watch = Watch::new();
+        let file = sys.file.path.display().to_string();
+        let mut bonds = Vec::new();
+        for b in &sys.file.settings.bonds {
+            let r = |n: &str| -> Result<(usize, u32), ExecError> {
+                let v = sys
+                    .resolve(n)
+                    .ok_or_else(|| ExecError::Settings(format!("{file}: power bond '{}' names '{n}', which does not exist; fix the name", b.name)))?;
+                if var_type(&v.var) != VarType::Real {
+                    return Err(ExecError::Settings(format!("{file}: power bond '{}': '{n}' is not a Real variable", b.name)));
+                }
+                Ok((v.slave, v.var.value_reference))
+            };
+            bonds.push(BondAccumulator::new(&b.name, [r(&b.force_output)?, r(&b.force_input)?, r(&b.velocity_output)?, r(&b.velocity_input)?], &mut watch));
+        }
+        let checks = sys
+            .file
+            .settings
+            .checks
+            .iter()
+            .map(|c| {
+                let missing = |n: &str| ExecError::Settings(format!("{file}: consistency check names '{n}', which does not exist"));
+                let ra = sys.resolve(&c.a).ok_or_else(|| missing(&c.a))?;
+                let rb = sys.resolve(&c.b).ok_or_else(|| missing(&c.b))?;
+                Ok((c.clone(), ra, rb))
+            })
+            .collect::<Result<_, ExecError>>()?;
+        Ok(Execution { sys, settings, scheme, options, columns, bonds, watch, checks })
+    }
+
+    /// Warnings found while loading (FMU description checks, unconnected inputs).
+    pub fn warnings(&self) -> &[String] {
+        &self.sys.warnings
+    }
+
+    /// The names of the instances, in system order.
+    pub fn instance_names(&self) -> Vec<String> {
+        self.sys.names()
+    }
+
+    /// FMI initialization and the static consistency checks: stage 2. With `skip_checks`, failed
+    /// checks are returned as warnings in [`Initialized::failed_checks`] instead of an error.
+    pub fn initialize(mut self) -> Result<Initialized, ExecError> {
+        let s = &self.settings;
+        let slaves = self.sys.take_slaves();
+        let mut coupling = Coupling { slaves, links: self.sys.links.clone(), parameter_links: self.sys.parameter_links.clone() };
+        let init_wall = std::time::Instant::now();
+        coupling.initialize(s.start, Some(s.stop), &self.sys.values).map_err(ExecError::Initialization)?;
+        let init_seconds = init_wall.elapsed().as_secs_f64();
+        // static consistency checks (docs/model.md §4)
+        let mut check_results = Vec::new();
+        let mut failed = Vec::new();
+        for (c, ra, rb) in &self.checks {
+            let get = |r: &ResolvedVar, coupling: &mut Coupling| {
+                coupling.slaves[r.slave].get_value(r.var.value_reference, var_type(&r.var)).map(|v| v.as_f64()).map_err(|e| ExecError::Initialization(RunError::Slave { time: s.start, source: e }))
+            };
+            let va = get(ra, &mut coupling)?;
+            let vb = get(rb, &mut coupling)?;
+            let rel = (va - vb).abs() / va.abs().max(vb.abs()).max(1e-300);
+            let ok = rel <= c.relative_tolerance;
+            check_results.push(serde_json::json!({"a": c.a, "value_a": va, "b": c.b, "value_b": vb, "relative_difference": rel, "tolerance": c.relative_tolerance, "ok": ok}));
+            if !ok {
+                failed.push(format!(
+                    "{}: consistency check failed after initialization: {} = {va} and {} = {vb} differ by {:.3} % (allowed {:.3} %); {}",
+                    self.sys.file.path.display(),
+                    c.a,
+                    c.b,
+                    rel * 100.0,
+                    c.relative_tolerance * 100.0,
+                    if c.fix.is_empty() { format!("change the parameters so that {} equals {}", c.a, c.b) } else { c.fix.clone() }
+                ));
+            }
+        }
+        if !failed.is_empty() && !self.options.skip_checks {
+            return Err(ExecError::Consistency(failed));
+        }
+        Ok(Initialized { exec: self, coupling, init_seconds, check_results, failed_checks: failed })
+    }
+}
+
+/// An initialized system, ready to step: stage 3.
+pub struct Initialized {
+    exec: Execution,
+    coupling: Coupling,
+    init_seconds: f64,
+    check_results: Vec<serde_json::Value>,
+    /// Consistency checks that failed (only with `skip_checks`; otherwise initialization fails).
+    pub failed_checks: Vec<String>,
+}
+
+/// What a completed run produced.
+#[derive(Debug)]
+pub struct RunReport {
+    pub out_dir: PathBuf,
+    pub csv_path: PathBuf,
+    pub json_path: PathBuf,
+    pub rows: u64,
+    pub stats: RunStats,
+    pub settings: Settings,
+    pub system_name: String,
+    /// The record written to run.json.
+    pub record: serde_json::Value,
+}
+
+impl Initialized {
+    pub fn settings(&self) -> &Settings {
+        &self.exec.settings
+    }
+
+    /// Steps to the stop time, recording into the output folder; `progress` sees every
+    /// communication point. A run that fails part-way keeps its rows, writes run.json with
+    /// status "failed" and returns [`ExecError::Run`].
+    pub fn run(self, progress: &mut dyn FnMut(StepInfo)) -> Result<RunReport, ExecError> {
+        let Initialized { mut exec, mut coupling, init_seconds, check_results, failed_checks } = self;
+        let s = exec.settings.clone();
+        let names = exec.sys.names();
+        let sys_name = exec.sys.file.name.clone();
+        let out_dir = exec.options.output.clone().unwrap_or_else(|| output::default_output_dir(&sys_name));
+        std::fs::create_dir_all(&out_dir).map_err(|e| ExecError::Io(format!("cannot create the output directory {}: {e}", out_dir.display())))?;
+        let csv_path = out_dir.join("results.csv");
+        let columns = std::mem::take(&mut exec.columns);
+        let mut rec = Recorder::create(&csv_path, columns, s.every, matches!(exec.scheme, Scheme::Iterated { .. }), s.n_steps, &mut exec.watch)
+            .map_err(|e| ExecError::Io(format!("cannot write {}: {e}", csv_path.display())))?;
+        let cfg = RunConfig { scheme: exec.scheme.clone(), extrapolation: s.extrapolation, start: s.start, stop: s.stop, step: s.step };
+        let mut last_time = s.start;
+        let bonds = &mut exec.bonds;
+        let (stats, result) = coupling.run_observed(&cfg, &exec.watch, &mut |info, obs| {
+            last_time = info.time;
+            rec.record(info, obs)?;
+            for b in bonds.iter_mut() {
+                b.accumulate(info, obs)?;
+            }
+            progress(info);
+            Ok(())
+        });
+        rec.flush().map_err(|e| ExecError::Io(format!("cannot write {}: {e}", csv_path.display())))?;
+
+        let sys = &exec.sys;
+        let versions: Vec<_> = sys
+            .fmus
+            .iter()
+            .zip(&names)
+            .map(|(f, n)| {
+                serde_json::json!({"instance": n, "fmu": f.path.display().to_string(), "model_name": f.description.model_name, "guid": f.description.guid,
+                "version": f.description.version, "generation_tool": f.description.generation_tool})
+            })
+            .collect();
+        let params: Vec<_> = sys.value_log.iter().map(|(n, v, o)| serde_json::json!({"name": n, "value": v, "origin": o})).collect();
+        let mut warnings = sys.warnings.clone();
+        warnings.extend(failed_checks);
+        let record = serde_json::json!({
+            "system": sys.file.path.display().to_string(),
+            "system_name": sys_name,
+            "status": if result.is_ok() { "ok" } else { "failed" },
+            "error": result.as_ref().err().map(|e| e.to_string()),
+            "failed_at_time": result.as_ref().err().and_then(|e| e.time()),
+            "last_recorded_time": last_time,
+            "cosim_version": env!("CARGO_PKG_VERSION"),
+            "fmus": versions,
+            "parameters": params,
+            "scheme": exec.scheme.label(),
+            "scheme_details": cfg.scheme,
+            "gauss_seidel_order": match &exec.scheme { Scheme::GaussSeidel { order } => order.iter().map(|&i| names[i].clone()).collect::<Vec<_>>(), _ => vec![] },
+            "extrapolation": s.extrapolation,
+            "start": s.start, "stop": s.stop, "step": s.step,
+            "rows": rec.rows(),
+            "every": s.every,
+            "initialization_seconds": init_seconds,
+            "statistics": stats,
+            "power_bonds": exec.bonds,
+            "plots": sys.file.settings.plots,
+            "consistency_checks": check_results,
+            "warnings": warnings,
+            "isolated": names.iter().filter(|n| exec.options.isolate.covers(n)).collect::<Vec<_>>(),
+        });
+        let json_path = out_dir.join("run.json");
+        output::write_json(&json_path, &record).map_err(|e| ExecError::Io(format!("cannot write {}: {e}", json_path.display())))?;
+        match result {
+            Ok(()) => Ok(RunReport { out_dir, csv_path, json_path, rows: rec.rows(), stats, settings: s, system_name: sys_name, record }),
+            Err(error) => Err(ExecError::Run { error, last_time, csv: csv_path, json: json_path }),
+        }
+    }
+}
