@@ -23,7 +23,7 @@
 //! There is one step count ([`crate::algorithm::step_count`]), computed in stage 1 and used by the
 //! stepping and the recorder alike.
 
-use crate::algorithm::{step_count, Acceleration, Coupling, RunConfig, RunError, RunStats, Scheme, StepInfo, VarType, Watch};
+use crate::algorithm::{step_count, Acceleration, Coupling, Failure, RunConfig, RunError, RunStats, Scheme, StepInfo, VarType, Watch};
 use crate::import::ImportError;
 use crate::isolate;
 use crate::output::{self, BondAccumulator, Column, Recorder};
@@ -342,6 +342,9 @@ pub struct RunReport {
     pub stats: RunStats,
     pub settings: Settings,
     pub system_name: String,
+    /// When an FMU ended the simulation itself (fmi2Discard with fmi2Terminated): the instance
+    /// and the time; the run then ends there, cleanly, with the rows up to it.
+    pub terminated: Option<(String, f64)>,
     /// The record written to run.json.
     pub record: serde_json::Value,
 }
@@ -378,6 +381,15 @@ impl Initialized {
             Ok(())
         });
         rec.flush().map_err(|e| ExecError::Io(format!("cannot write {}: {e}", csv_path.display())))?;
+        // An FMU that ends the simulation itself ends the run: not a failure (FMI 2.0, 4.2.3).
+        let terminated = match &result {
+            Err(RunError::Slave { time, source }) => match source.kind {
+                Failure::Terminated { last_successful_time } => Some((source.instance.clone(), last_successful_time.unwrap_or(*time))),
+                _ => None,
+            },
+            _ => None,
+        };
+        let result = if terminated.is_some() { Ok(()) } else { result };
 
         let sys = &exec.sys;
         let versions: Vec<_> = sys
@@ -395,7 +407,12 @@ impl Initialized {
         let record = serde_json::json!({
             "system": sys.file.path.display().to_string(),
             "system_name": sys_name,
-            "status": if result.is_ok() { "ok" } else { "failed" },
+            "status": match (&result, &terminated) {
+                (_, Some((inst, t))) => format!("terminated by FMU '{inst}' at t = {t} s"),
+                (Ok(()), None) => "ok".to_string(),
+                (Err(_), None) => "failed".to_string(),
+            },
+            "terminated": terminated.as_ref().map(|(inst, t)| serde_json::json!({"instance": inst, "time": t})),
             "error": result.as_ref().err().map(|e| e.to_string()),
             "failed_at_time": result.as_ref().err().and_then(|e| e.time()),
             "last_recorded_time": last_time,
@@ -420,7 +437,7 @@ impl Initialized {
         let json_path = out_dir.join("run.json");
         output::write_json(&json_path, &record).map_err(|e| ExecError::Io(format!("cannot write {}: {e}", json_path.display())))?;
         match result {
-            Ok(()) => Ok(RunReport { out_dir, csv_path, json_path, rows: rec.rows(), stats, settings: s, system_name: sys_name, record }),
+            Ok(()) => Ok(RunReport { out_dir, csv_path, json_path, rows: rec.rows(), stats, settings: s, system_name: sys_name, terminated, record }),
             Err(error) => Err(ExecError::Run { error, last_time, csv: csv_path, json: json_path }),
         }
     }

@@ -336,6 +336,15 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         pb.finish_and_clear();
     }
     let r = result?;
+    if let Some((inst, t)) = &r.terminated {
+        eprintln!(
+            "{}: the FMU of '{inst}' ended the simulation at t = {t} s (fmi2Terminated); {} steps, results in {}",
+            r.system_name,
+            r.stats.steps,
+            r.out_dir.display()
+        );
+        return Ok(());
+    }
     eprintln!(
         "{}: {} steps of {} s in {:.2} s wall ({:.1}× real time); results in {}",
         r.system_name,

@@ -55,14 +55,53 @@ impl std::fmt::Display for Value {
     }
 }
 
-/// A failed call into a slave: which instance, which function, and the slave's own message
-/// (for an FMU, its last log message).
+/// What kind of failure a [`SlaveError`] is: the FMI 2.0 status the slave returned (section
+/// 2.1.3 of the standard gives their meaning), or a failure of the master's own making.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub enum Failure {
+    /// `fmi2Discard`. In Co-Simulation: the slave could not complete the step as asked (for
+    /// `fmi2DoStep`: it computed only part of the step); the master may ask why with
+    /// `fmi2GetBooleanStatus(fmi2Terminated)` and `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
+    Discard,
+    /// `fmi2Discard` from `fmi2DoStep` with `fmi2Terminated` true: the slave ended the simulation
+    /// itself (its model reached its end) at its last successful time, when it said. Not an error
+    /// of the run: a master ends the run cleanly there.
+    Terminated { last_successful_time: Option<f64> },
+    /// `fmi2Error`: "the FMU encountered an error"; the simulation cannot be continued with this
+    /// instance, unless it is restored from an FMU state saved before the error.
+    Error,
+    /// `fmi2Fatal`: "the model computations are irreparably corrupted for all FMU instances";
+    /// no function of any instance of the FMU may be called any more.
+    Fatal,
+    /// `fmi2Pending`: asynchronous stepping, which this master does not support.
+    Pending,
+    /// Not a status returned by the slave: a bad argument caught by the master, a crashed or hung
+    /// host process (`--isolate`), a protocol error.
+    Master,
+}
+
+/// A failed call into a slave: which instance, which function, the slave's own message (for an
+/// FMU, its last log message), and the kind of failure.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{instance}: {function} failed: {message}")]
 pub struct SlaveError {
     pub instance: String,
     pub function: String,
     pub message: String,
+    pub kind: Failure,
+}
+
+impl SlaveError {
+    /// An error of kind [`Failure::Error`].
+    pub fn new(instance: impl Into<String>, function: impl Into<String>, message: impl Into<String>) -> SlaveError {
+        SlaveError { instance: instance.into(), function: function.into(), message: message.into(), kind: Failure::Error }
+    }
+
+    /// The same error with another kind.
+    pub fn with_kind(mut self, kind: Failure) -> SlaveError {
+        self.kind = kind;
+        self
+    }
 }
 
 /// What a slave can do, as far as the schemes care.

@@ -105,9 +105,30 @@ FWD(int, fmi2SetRealInputDerivatives, (C c, const unsigned *vr, size_t n, const 
 FWD(int, fmi2GetRealOutputDerivatives, (C c, const unsigned *vr, size_t n, const int *o, double *v), (c, vr, n, o, v))
 FWD(int, fmi2CancelStep, (C c), (c))
 FWD(int, fmi2GetStatus, (C c, int k, int *v), (c, k, v))
+#if MODE == 7
+int fmi2GetRealStatus(C c, int k, double *v) {
+    static int (*f)(C, int, double *);
+    if (!f) f = (int (*)(C, int, double *)) sym("fmi2GetRealStatus");
+    if (c == victim && k == 2) { *v = 0.5; return 0; }
+    return f(c, k, v);
+}
+#else
 FWD(int, fmi2GetRealStatus, (C c, int k, double *v), (c, k, v))
+#endif
 FWD(int, fmi2GetIntegerStatus, (C c, int k, int *v), (c, k, v))
+#if MODE == 7
+/* the instance osc2 ends the simulation at t = 0.5 s as the Reference FMU Stair does: fmi2DoStep
+   returns fmi2Discard, fmi2GetBooleanStatus(fmi2Terminated) says true */
+static int ended;
+int fmi2GetBooleanStatus(C c, int k, int *v) {
+    static int (*f)(C, int, int *);
+    if (!f) f = (int (*)(C, int, int *)) sym("fmi2GetBooleanStatus");
+    if (c == victim && k == 3) { *v = ended; return 0; }
+    return f(c, k, v);
+}
+#else
 FWD(int, fmi2GetBooleanStatus, (C c, int k, int *v), (c, k, v))
+#endif
 FWD(int, fmi2GetStringStatus, (C c, int k, const char **v), (c, k, v))
 
 C fmi2Instantiate(const char *name, int type, const char *guid, const char *uri, const void *cb, int vis, int log) {
@@ -130,6 +151,9 @@ C fmi2Instantiate(const char *name, int type, const char *guid, const char *uri,
 int fmi2DoStep(C c, double t, double h, int no_rollback) {
     static int (*f)(C, double, double, int);
     if (!f) f = (int (*)(C, double, double, int)) sym("fmi2DoStep");
+#if MODE == 7
+    if (c == victim && t >= 0.5 - 1e-9) { ended = 1; return 2; /* fmi2Discard */ }
+#endif
     if (c == victim && t >= 0.5 - 1e-9) misbehave();
     return f(c, t, h, no_rollback);
 }
@@ -141,6 +165,7 @@ const BUS: u32 = 3;
 const HANG: u32 = 4;
 const SEGV_IN_INSTANTIATE: u32 = 5;
 const ESCAPE: u32 = 6;
+const TERMINATES: u32 = 7;
 
 /// The oscillator FMU whose binary is the shim in `mode` (0: well-behaved forwarding). None
 /// when no C compiler is available.
@@ -476,4 +501,30 @@ fn sandboxed_fmu_cannot_write_outside_its_folder_or_open_a_socket() {
     assert_eq!(code, Some(1), "{err}");
     assert!(err.contains("SIGABRT") && err.contains("fmi2Instantiate"), "{err}");
     assert!(escape.exists(), "without the sandbox the FMU should have escaped: the test would prove nothing");
+}
+
+/// Issue "portable everywhere": an FMU that ends the simulation itself (fmi2DoStep returns
+/// fmi2Discard and fmi2GetBooleanStatus(fmi2Terminated) is true, as the Reference FMU Stair does)
+/// used to make `cosim` exit 1; the run now ends there cleanly: exit 0, rows kept up to the last
+/// successful time, run.json "terminated by FMU".
+#[test]
+fn fmu_that_terminates_ends_the_run_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(fmu) = shim_fmu(dir.path(), TERMINATES) else {
+        eprintln!("no C compiler: skipped");
+        return;
+    };
+    let ssd = dir.path().join("sys.ssd");
+    std::fs::write(&ssd, two_oscillators(fmu.file_name().unwrap().to_str().unwrap(), "gauss-seidel", 0)).unwrap();
+    let out = dir.path().join("o");
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["run", ssd.to_str().unwrap(), "--quiet", "--output", out.to_str().unwrap()]).output().unwrap();
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(0), "{err}");
+    assert!(err.contains("ended the simulation at t = 0.5 s"), "{err}");
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(rj["status"], "terminated by FMU 'osc2' at t = 0.5 s");
+    assert_eq!(rj["terminated"]["time"], 0.5);
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let last_t: f64 = csv.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    assert!((last_t - 0.5).abs() < 1e-12, "last row at {last_t}");
 }

@@ -30,7 +30,7 @@ pub use observe::{Handle, Observation, Watch};
 use serde::Serialize;
 use std::time::{Duration, Instant};
 
-pub use crate::slave::{Capabilities, Slave, SlaveError, Value, VarType};
+pub use crate::slave::{Capabilities, Failure, Slave, SlaveError, Value, VarType};
 
 /// A reference to a variable of one slave.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]

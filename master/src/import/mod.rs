@@ -8,7 +8,7 @@
 pub mod elf;
 pub mod unpack;
 
-use crate::algorithm::{Capabilities, Slave, SlaveError};
+use crate::slave::{Capabilities, Failure, Slave, SlaveError};
 use fmi2::abi::*;
 use fmi2::description::ModelDescription;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -523,7 +523,14 @@ impl Instance {
             Some(m) => format!("{} ({})", m, status_name(status)),
             None => format!("returned {} without a log message", status_name(status)),
         };
-        Err(SlaveError { instance: self.name.clone(), function: function.to_string(), message })
+        let kind = match status {
+            fmi2Discard => Failure::Discard,
+            fmi2Error => Failure::Error,
+            fmi2Fatal => Failure::Fatal,
+            fmi2Pending => Failure::Pending,
+            _ => Failure::Master,
+        };
+        Err(SlaveError::new(self.name.clone(), function, message).with_kind(kind))
     }
 
     fn clear_last(&self) {
@@ -708,7 +715,7 @@ impl Slave for Instance {
             .iter()
             .map(|v| CString::new(v.as_str()))
             .collect::<Result<_, _>>()
-            .map_err(|_| SlaveError { instance: self.name.clone(), function: "fmi2SetString".into(), message: "a string value contains NUL".into() })?;
+            .map_err(|_| SlaveError::new(self.name.clone(), "fmi2SetString", "a string value contains NUL").with_kind(Failure::Master))?;
         let ptrs: Vec<fmi2String> = self.string_buf.iter().map(|c| c.as_ptr()).collect();
         self.clear_last();
         // SAFETY: ptrs has vr.len() NUL-terminated strings kept alive in string_buf.
@@ -729,11 +736,25 @@ impl Slave for Instance {
         // SAFETY: comp is live.
         let s = unsafe { (self.api.do_step)(self.comp, t, h, if no_rollback { fmi2True } else { fmi2False }) };
         if s == fmi2Pending {
-            return Err(SlaveError {
-                instance: self.name.clone(),
-                function: "fmi2DoStep".into(),
-                message: "returned fmi2Pending (asynchronous stepping is not supported by this master)".into(),
-            });
+            return Err(SlaveError::new(self.name.clone(), "fmi2DoStep", "returned fmi2Pending (asynchronous stepping is not supported by this master)").with_kind(Failure::Pending));
+        }
+        if s == fmi2Discard {
+            // FMI 2.0 section 4.2.3: after fmi2Discard the master may ask whether the slave has
+            // ended the simulation (fmi2Terminated) and up to when it computed.
+            let mut terminated: fmi2Boolean = fmi2False;
+            // SAFETY: comp is live; the out-pointer is a local.
+            let st = unsafe { (self.api.get_boolean_status)(self.comp, fmi2Terminated, &mut terminated) };
+            if st == fmi2OK && terminated != fmi2False {
+                let mut last: fmi2Real = f64::NAN;
+                // SAFETY: as above.
+                let sr = unsafe { (self.api.get_real_status)(self.comp, fmi2LastSuccessfulTime, &mut last) };
+                let at = (sr == fmi2OK && last.is_finite()).then_some(last);
+                let message = match at {
+                    Some(t) => format!("the FMU ended the simulation (fmi2Terminated) at t = {t} s"),
+                    None => "the FMU ended the simulation (fmi2Terminated)".to_string(),
+                };
+                return Err(SlaveError::new(self.name.clone(), "fmi2DoStep", message).with_kind(Failure::Terminated { last_successful_time: at }));
+            }
         }
         self.check("fmi2DoStep", s)
     }
@@ -747,7 +768,7 @@ impl Slave for Instance {
 
     fn restore_state(&mut self) -> Result<(), SlaveError> {
         if self.state.is_null() {
-            return Err(SlaveError { instance: self.name.clone(), function: "fmi2SetFMUstate".into(), message: "no state was saved".into() });
+            return Err(SlaveError::new(self.name.clone(), "fmi2SetFMUstate", "no state was saved").with_kind(Failure::Master));
         }
         self.clear_last();
         // SAFETY: state came from this instance.

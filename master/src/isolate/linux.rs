@@ -588,7 +588,7 @@ impl IsolatedSlave {
     }
 
     fn err(&self, function: &str, message: String) -> SlaveError {
-        SlaveError { instance: self.name.clone(), function: function.to_string(), message }
+        SlaveError::new(self.name.clone(), function, message)
     }
 
     /// Starts a record in the pending batch.
@@ -724,7 +724,7 @@ impl IsolatedSlave {
         let e = self.err(
             op.function(),
             format!("{} {how} {wher}{} (the FMU ran isolated in process {pid}; the master is unaffected)", self.name, Self::at(t)),
-        );
+        ).with_kind(crate::slave::Failure::Master);
         self.dead = Some(e.clone());
         e
     }
@@ -737,7 +737,7 @@ impl IsolatedSlave {
         let e = self.err(
             op.function(),
             format!("{} did not return from {} within {secs} s{}; its process ({}) was killed (--step-timeout)", self.name, op.function(), Self::at(t), self.child.id()),
-        );
+        ).with_kind(crate::slave::Failure::Master);
         self.dead = Some(e.clone());
         e
     }
@@ -746,7 +746,7 @@ impl IsolatedSlave {
         let (op, _, _) = self.current(ops);
         let _ = self.child.kill();
         let _ = self.child.wait();
-        let e = self.err(op.function(), format!("the isolated process sent a malformed reply ({what}); it was killed"));
+        let e = self.err(op.function(), format!("the isolated process sent a malformed reply ({what}); it was killed")).with_kind(crate::slave::Failure::Master);
         self.dead = Some(e.clone());
         e
     }

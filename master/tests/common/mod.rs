@@ -17,7 +17,7 @@ pub struct InProc {
 }
 
 fn err(name: &str, f: &str, e: impl std::fmt::Display) -> SlaveError {
-    SlaveError { instance: name.into(), function: f.into(), message: e.to_string() }
+    SlaveError::new(name, f, e.to_string())
 }
 
 impl InProc {
