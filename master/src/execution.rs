@@ -62,6 +62,9 @@ pub struct RunOptions {
     pub isolate: isolate::Options,
     /// Results folder; default `out/<system name>`.
     pub output: Option<PathBuf>,
+    /// An unstable run (a tripped monitor) is still a success (for studies that map where a
+    /// scheme breaks down); its run.json says "unstable" all the same.
+    pub allow_unstable: bool,
 }
 
 impl Default for RunOptions {
@@ -83,6 +86,7 @@ impl Default for RunOptions {
             skip_checks: false,
             isolate: isolate::Options::none(),
             output: None,
+            allow_unstable: false,
         }
     }
 }
@@ -109,6 +113,25 @@ pub enum ExecError {
     #[error("run failed {error}; results up to t = {last_time} s were kept in {} and {}", csv.display(), json.display())]
     Run { error: RunError, last_time: f64, csv: PathBuf, json: PathBuf },
 }
+
+/// A monitor that tripped: the run's result is not one an engineer should use.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Trip {
+    /// "non-finite", "bound", "power-bond" or "iterations".
+    pub monitor: String,
+    /// What it watched (a variable, a bond).
+    pub subject: String,
+    /// When it first tripped (None for whole-run measures).
+    pub time: Option<f64>,
+    pub value: f64,
+    pub limit: String,
+    /// One sentence for the user.
+    pub message: String,
+}
+
+/// Of the iterated scheme's steps, more than this fraction at the iteration limit marks the
+/// run unstable (the strongly coupled reference of the coupling study hits it in 11 of 480 000).
+pub const MAX_NOT_CONVERGED_FRACTION: f64 = 0.01;
 
 /// The settings of a run, resolved from the options, the system file and the defaults, and
 /// checked: nothing here can make the stepping fail or run away.
@@ -175,6 +198,11 @@ pub fn resolve(file: &SystemFile, o: &RunOptions) -> Result<Settings, ExecError>
     if o.every == 0 {
         return Err(ExecError::Settings("--every must be at least 1 (record every N-th communication point)".into()));
     }
+    for b in &ms.bonds {
+        if !(b.max_residual_ratio > 0.0) {
+            return Err(ExecError::Settings(format!("{f}: power bond '{}': maxResidualRatio = {} must be a positive number", b.name, b.max_residual_ratio)));
+        }
+    }
     for c in &ms.checks {
         if !(c.relative_tolerance >= 0.0 && c.relative_tolerance.is_finite()) {
             return Err(ExecError::Settings(format!(
@@ -197,6 +225,9 @@ pub struct Execution {
     bonds: Vec<BondAccumulator>,
     watch: Watch,
     checks: Vec<(ConsistencyCheck, ResolvedVar, ResolvedVar)>,
+    /// Every recorded real (checked for non-finite values each step) and the declared bounds.
+    finite: Vec<(crate::algorithm::Handle, String)>,
+    bounds: Vec<(crate::algorithm::Handle, crate::system::BoundDef)>,
 }
 
 impl Execution {
@@ -257,6 +288,19 @@ impl Execution {
             };
             bonds.push(BondAccumulator::new(&b.name, [r(&b.force_output)?, r(&b.force_input)?, r(&b.velocity_output)?, r(&b.velocity_input)?], &mut watch));
         }
+        let mut finite = Vec::new();
+        for c in columns.iter().filter(|c| c.ty == VarType::Real) {
+            finite.push((watch.add(crate::algorithm::VarRef { slave: c.slave, vr: c.vr }, VarType::Real), c.header.clone()));
+        }
+        let mut bounds = Vec::new();
+        for b in &sys.file.settings.bounds {
+            let v = sys.resolve(&b.variable).ok_or_else(|| ExecError::Settings(format!("{file}: <Bound> names '{}', which does not exist; fix the name", b.variable)))?;
+            let ty = var_type(&v.var);
+            if ty == VarType::String {
+                return Err(ExecError::Settings(format!("{file}: <Bound> names '{}', a String variable", b.variable)));
+            }
+            bounds.push((watch.add(crate::algorithm::VarRef { slave: v.slave, vr: v.var.value_reference }, ty), b.clone()));
+        }
         let checks = sys
             .file
             .settings
@@ -269,7 +313,7 @@ impl Execution {
                 Ok((c.clone(), ra, rb))
             })
             .collect::<Result<_, ExecError>>()?;
-        Ok(Execution { sys, settings, scheme, options, columns, bonds, watch, checks })
+        Ok(Execution { sys, settings, scheme, options, columns, bonds, watch, checks, finite, bounds })
     }
 
     /// Warnings found while loading (FMU description checks, unconnected inputs).
@@ -342,6 +386,8 @@ pub struct RunReport {
     pub stats: RunStats,
     pub settings: Settings,
     pub system_name: String,
+    /// The monitors that tripped (empty: the run looks sound).
+    pub unstable: Vec<Trip>,
     /// When an FMU ended the simulation itself (fmi2Discard with fmi2Terminated): the instance
     /// and the time; the run then ends there, cleanly, with the rows up to it.
     pub terminated: Option<(String, f64)>,
@@ -371,15 +417,83 @@ impl Initialized {
         let cfg = RunConfig { scheme: exec.scheme.clone(), extrapolation: s.extrapolation, start: s.start, stop: s.stop, step: s.step };
         let mut last_time = s.start;
         let bonds = &mut exec.bonds;
+        let (finite, bounds) = (&exec.finite, &exec.bounds);
+        let mut trips: Vec<Trip> = Vec::new();
+        let (mut nonfinite_seen, mut bound_seen) = (false, vec![false; bounds.len()]);
         let (stats, result) = coupling.run_observed(&cfg, &exec.watch, &mut |info, obs| {
             last_time = info.time;
             rec.record(info, obs)?;
             for b in bonds.iter_mut() {
                 b.accumulate(info, obs)?;
             }
+            if !nonfinite_seen {
+                if let Some((h, name)) = finite.iter().find(|(h, _)| !obs.real(*h).is_finite()) {
+                    nonfinite_seen = true;
+                    let v = obs.real(*h);
+                    trips.push(Trip {
+                        monitor: "non-finite".into(),
+                        subject: name.clone(),
+                        time: Some(info.time),
+                        value: v,
+                        limit: "finite".into(),
+                        message: format!("{name} became {v} at t = {} s", info.time),
+                    });
+                }
+            }
+            for (k, (h, b)) in bounds.iter().enumerate() {
+                let v = obs.as_f64(*h);
+                if !bound_seen[k] && !(v >= b.min && v <= b.max) {
+                    bound_seen[k] = true;
+                    trips.push(Trip {
+                        monitor: "bound".into(),
+                        subject: b.variable.clone(),
+                        time: Some(info.time),
+                        value: v,
+                        limit: format!("[{}, {}]", b.min, b.max),
+                        message: format!("{} = {v} at t = {} s, outside its bound [{}, {}] declared in the system file", b.variable, info.time, b.min, b.max),
+                    });
+                }
+            }
             progress(info);
             Ok(())
         });
+        for (b, def) in exec.bonds.iter().zip(&exec.sys.file.settings.bonds) {
+            let ratio = b.residual_ratio();
+            if ratio > def.max_residual_ratio {
+                trips.push(Trip {
+                    monitor: "power-bond".into(),
+                    subject: b.name.clone(),
+                    time: None,
+                    value: ratio,
+                    limit: format!("{}", def.max_residual_ratio),
+                    message: format!(
+                        "power bond '{}': the exchange created or destroyed {:.3e} J, {:.0} % of the {:.3e} J through the bond (limit {:.0} %): the coupling diverged; use a smaller step or another scheme",
+                        b.name,
+                        b.residual,
+                        ratio * 100.0,
+                        b.energy_gross,
+                        def.max_residual_ratio * 100.0
+                    ),
+                });
+            }
+        }
+        if stats.steps > 0 && stats.steps_not_converged as f64 > MAX_NOT_CONVERGED_FRACTION * stats.steps as f64 {
+            let frac = stats.steps_not_converged as f64 / stats.steps as f64;
+            trips.push(Trip {
+                monitor: "iterations".into(),
+                subject: "iterated scheme".into(),
+                time: None,
+                value: frac,
+                limit: format!("{MAX_NOT_CONVERGED_FRACTION}"),
+                message: format!(
+                    "{} of {} steps ({:.1} %) ended at the iteration limit without converging (limit {:.0} %); raise --max-iterations or use a smaller step",
+                    stats.steps_not_converged,
+                    stats.steps,
+                    frac * 100.0,
+                    MAX_NOT_CONVERGED_FRACTION * 100.0
+                ),
+            });
+        }
         rec.flush().map_err(|e| ExecError::Io(format!("cannot write {}: {e}", csv_path.display())))?;
         // An FMU that ends the simulation itself ends the run: not a failure (FMI 2.0, 4.2.3).
         let terminated = match &result {
@@ -408,10 +522,13 @@ impl Initialized {
             "system": sys.file.path.display().to_string(),
             "system_name": sys_name,
             "status": match (&result, &terminated) {
+                (Err(_), None) => "failed".to_string(),
+                _ if !trips.is_empty() => "unstable".to_string(),
                 (_, Some((inst, t))) => format!("terminated by FMU '{inst}' at t = {t} s"),
                 (Ok(()), None) => "ok".to_string(),
-                (Err(_), None) => "failed".to_string(),
             },
+            "verdict": if trips.is_empty() { serde_json::Value::String("no monitor tripped".into()) } else { serde_json::Value::String(trips[0].message.clone()) },
+            "monitors": trips,
             "terminated": terminated.as_ref().map(|(inst, t)| serde_json::json!({"instance": inst, "time": t})),
             "error": result.as_ref().err().map(|e| e.to_string()),
             "failed_at_time": result.as_ref().err().and_then(|e| e.time()),
@@ -437,7 +554,7 @@ impl Initialized {
         let json_path = out_dir.join("run.json");
         output::write_json(&json_path, &record).map_err(|e| ExecError::Io(format!("cannot write {}: {e}", json_path.display())))?;
         match result {
-            Ok(()) => Ok(RunReport { out_dir, csv_path, json_path, rows: rec.rows(), stats, settings: s, system_name: sys_name, terminated, record }),
+            Ok(()) => Ok(RunReport { out_dir, csv_path, json_path, rows: rec.rows(), stats, settings: s, system_name: sys_name, unstable: trips, terminated, record }),
             Err(error) => Err(ExecError::Run { error, last_time, csv: csv_path, json: json_path }),
         }
     }

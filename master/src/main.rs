@@ -84,6 +84,9 @@ struct RunOpts {
     /// Run even when a consistency check of the system file fails
     #[arg(long)]
     skip_checks: bool,
+    /// Exit 0 also when a monitor finds the run unstable (run.json still says "unstable")
+    #[arg(long)]
+    allow_unstable: bool,
     #[command(flatten)]
     isolation: IsolationArgs,
 }
@@ -115,6 +118,7 @@ impl RunOpts {
             skip_checks: self.skip_checks,
             isolate: self.isolation.options()?,
             output: self.output.clone(),
+            allow_unstable: self.allow_unstable,
         })
     }
 }
@@ -144,6 +148,7 @@ impl IsolationArgs {
 #[derive(Subcommand)]
 enum Command {
     /// Run a system and write results.csv and run.json
+    #[command(after_help = "Exit codes: 0 the run completed and no monitor tripped (or --allow-unstable); 1 an error: a bad file or setting (nothing written), or a run that failed part-way (rows and run.json kept); 2 the run completed but a monitor found it unstable: a non-finite value, a bound of the system file left, a power-bond residual above its limit, or too many steps at the iteration limit (rows and run.json kept, status \"unstable\").")]
     Run(RunArgs),
     /// Write PNG plots for a results directory
     Plot { dir: PathBuf },
@@ -168,7 +173,10 @@ fn main() {
     }
     let cli = Cli::parse();
     let r = match cli.command {
-        Command::Run(a) => cmd_run(a),
+        Command::Run(a) => match cmd_run(a) {
+            Ok(Verdict::Unstable) => std::process::exit(EXIT_UNSTABLE),
+            other => other.map(|_| ()),
+        },
         Command::Plot { dir } => cmd_plot(&dir),
         Command::Info { fmu } => cmd_info(&fmu),
         Command::Check { path, opts } => cmd_check(&path, &opts),
@@ -177,6 +185,15 @@ fn main() {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
+}
+
+/// The exit code of a run that completed but that a monitor found unstable.
+const EXIT_UNSTABLE: i32 = 2;
+
+/// How a completed run ended.
+enum Verdict {
+    Sound,
+    Unstable,
 }
 
 fn is_fmu(p: &Path) -> bool {
@@ -302,7 +319,7 @@ fn cmd_check(path: &Path, opts: &RunOpts) -> Result<()> {
     Ok(())
 }
 
-fn cmd_run(a: RunArgs) -> Result<()> {
+fn cmd_run(a: RunArgs) -> Result<Verdict> {
     let exec = Execution::load(&a.system, a.opts.options()?)?;
     for w in exec.warnings() {
         eprintln!("warning: {w}");
@@ -336,6 +353,17 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         pb.finish_and_clear();
     }
     let r = result?;
+    if let Some(first) = r.unstable.first() {
+        eprintln!(
+            "{}: {}: unstable run: {}{}; results kept in {} (run.json: \"unstable\")",
+            if a.opts.allow_unstable { "warning" } else { "error" },
+            r.system_name,
+            first.message,
+            if r.unstable.len() > 1 { format!(" (and {} more monitor(s), see run.json)", r.unstable.len() - 1) } else { String::new() },
+            r.out_dir.display()
+        );
+        return Ok(if a.opts.allow_unstable { Verdict::Sound } else { Verdict::Unstable });
+    }
     if let Some((inst, t)) = &r.terminated {
         eprintln!(
             "{}: the FMU of '{inst}' ended the simulation at t = {t} s (fmi2Terminated); {} steps, results in {}",
@@ -343,7 +371,7 @@ fn cmd_run(a: RunArgs) -> Result<()> {
             r.stats.steps,
             r.out_dir.display()
         );
-        return Ok(());
+        return Ok(Verdict::Sound);
     }
     eprintln!(
         "{}: {} steps of {} s in {:.2} s wall ({:.1}× real time); results in {}",
@@ -354,5 +382,5 @@ fn cmd_run(a: RunArgs) -> Result<()> {
         (s.stop - s.start) / r.stats.wall_seconds.max(1e-9),
         r.out_dir.display()
     );
-    Ok(())
+    Ok(Verdict::Sound)
 }

@@ -468,3 +468,63 @@ fn library_run_equals_cli_run() {
     assert!(ok, "{err}");
     assert_eq!(std::fs::read(lib_out.join("results.csv")).unwrap(), std::fs::read(cli_out.join("results.csv")).unwrap());
 }
+
+/// Issue "runs an engineer can leave unattended": a diverged run was reported as a success.
+/// The monitors: a bound declared in the system file, and the power-bond residual.
+#[test]
+fn diverged_run_is_reported_unstable_not_ok() {
+    // a bound the start state already violates (osc1 starts at x = 1)
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[], &[]).replace("</cosim:Master>", r#"<cosim:Bound variable="osc1.x" min="-0.5" max="0.5"/></cosim:Master>"#));
+    let out = fx.dir.path().join("o");
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]).output().unwrap();
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(err.contains("unstable run") && err.contains("osc1.x"), "{err}");
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(rj["status"], "unstable");
+    assert_eq!(rj["monitors"][0]["monitor"], "bound");
+    assert_eq!(rj["monitors"][0]["time"], 0.0);
+    assert!(out.join("results.csv").is_file(), "results are kept");
+    // --allow-unstable: exit 0, run.json still says so
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet", "--allow-unstable"]).output().unwrap();
+    assert_eq!(r.status.code(), Some(0));
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(rj["status"], "unstable");
+    // the sound run: no monitor trips
+    let fx = fixture();
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(rj["status"], "ok");
+}
+
+/// The large-step runs of the issue on the shipped scenario (needs `cargo xtask fmu`, which
+/// `cargo xtask test` runs first): waves-2m at 50 ms and at 1 s diverges, and the power-bond
+/// monitor says so; at the shipped 1 ms it does not.
+#[test]
+fn large_step_waves_2m_is_unstable() {
+    let root = workspace_root();
+    if !root.join("target/fmu/riser_platform.fmu").is_file() || !root.join("target/fmu/dat_tensioner.fmu").is_file() {
+        eprintln!("the FMUs are not built (cargo xtask fmu): skipped");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let ssd = root.join("examples/waves-2m.ssd");
+    for (step, stop, unstable) in [("0.05", "80", true), ("1", "80", true), ("0.001", "10", false)] {
+        let out = dir.path().join(step);
+        let r = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .args(["run", ssd.to_str().unwrap(), "--step", step, "--stop", stop, "--vars", "riser.winch.*", "--output", out.to_str().unwrap(), "--quiet"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+        if unstable {
+            assert_eq!(r.status.code(), Some(2), "step {step}: {err}");
+            assert_eq!(rj["status"], "unstable", "step {step}");
+            assert!(rj["monitors"].as_array().unwrap().iter().any(|m| m["monitor"] == "power-bond"), "step {step}: {}", rj["monitors"]);
+        } else {
+            assert_eq!(r.status.code(), Some(0), "step {step}: {err}");
+            assert_eq!(rj["status"], "ok");
+        }
+    }
+}

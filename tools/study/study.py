@@ -85,7 +85,9 @@ class Runner:
         meta = out / "run.json"
         cmd = [str(self.cosim), "run", str(system_file(scenario, direction)), "--output", str(out), "--quiet",
                "--step", repr(step), "--stop", repr(stop), "--vars", VARS,
-               "--every", str(max(1, int(round(0.0005 / step))))] + list(args)
+               "--every", str(max(1, int(round(0.0005 / step)))),
+               # the study maps where schemes break down: an unstable run is a data point
+               "--allow-unstable"] + list(args)
         stamp = out / "cmd.txt"
         self.total += 1
         if not (self.reuse and meta.exists() and stamp.exists() and stamp.read_text() == " ".join(cmd)):

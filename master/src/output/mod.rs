@@ -296,6 +296,9 @@ pub struct BondAccumulator {
     pub energy_velocity_side: f64,
     /// Difference of the two: energy created or destroyed by the exchange.
     pub residual: f64,
+    /// Σ h·|F_out·v_in|: the energy that passed through the bond either way, the scale of the
+    /// residual ([`BondAccumulator::residual_ratio`]).
+    pub energy_gross: f64,
     #[serde(skip)]
     last_time: Option<f64>,
 }
@@ -305,7 +308,12 @@ impl BondAccumulator {
     /// The four variables are added to `watch`, the run's set of observed variables.
     pub fn new(name: &str, refs: [(usize, u32); 4], watch: &mut Watch) -> Self {
         let handles = refs.map(|(slave, vr)| watch.add(VarRef { slave, vr }, VarType::Real));
-        BondAccumulator { name: name.into(), handles, energy_force_side: 0.0, energy_velocity_side: 0.0, residual: 0.0, last_time: None }
+        BondAccumulator { name: name.into(), handles, energy_force_side: 0.0, energy_velocity_side: 0.0, residual: 0.0, energy_gross: 0.0, last_time: None }
+    }
+
+    /// |residual| relative to the energy through the bond (0 when nothing passed).
+    pub fn residual_ratio(&self) -> f64 {
+        if self.energy_gross > 0.0 { self.residual.abs() / self.energy_gross } else { 0.0 }
     }
 
     /// Adds the step that ended at `info.time`, with the input values held during it.
@@ -317,6 +325,7 @@ impl BondAccumulator {
             let b = h * v[1] * v[2];
             self.energy_force_side += a;
             self.energy_velocity_side += b;
+            self.energy_gross += a.abs();
             self.residual = self.energy_force_side - self.energy_velocity_side;
         }
         self.last_time = Some(info.time);

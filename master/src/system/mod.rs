@@ -114,6 +114,24 @@ pub struct BondDef {
     pub force_input: String,
     pub velocity_output: String,
     pub velocity_input: String,
+    /// The run is unstable when |residual| exceeds this fraction of the energy through the
+    /// bond (`maxResidualRatio`, default [`DEFAULT_MAX_RESIDUAL_RATIO`]).
+    pub max_residual_ratio: f64,
+}
+
+/// Default limit of a power bond's residual, as a fraction of the energy through it. On the
+/// shipped scenarios a sound run stays below 0.11 (Gauss–Seidel at up to 10 ms) and a diverged
+/// one exceeds 1.7 (20 ms and more), see docs/reliability.md.
+pub const DEFAULT_MAX_RESIDUAL_RATIO: f64 = 0.5;
+
+/// A bound on a variable, declared in the master annotation (`<cosim:Bound variable=… min=…
+/// max=…/>`): leaving it marks the run unstable. It is meant for what no sound run can do (a
+/// numerical divergence), not for acceptance criteria.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundDef {
+    pub variable: String,
+    pub min: f64,
+    pub max: f64,
 }
 
 /// Master settings from the annotation.
@@ -128,6 +146,7 @@ pub struct MasterSettings {
     pub acceleration: Option<String>,
     pub checks: Vec<ConsistencyCheck>,
     pub bonds: Vec<BondDef>,
+    pub bounds: Vec<BoundDef>,
     /// The figures `cosim plot` draws (`<cosim:Plots>`, inline or from a file).
     pub plots: Option<crate::output::plotspec::PlotSpec>,
     /// The plot description file, when it is one (an .ssp archive must carry it).
@@ -501,7 +520,20 @@ fn parse_settings(file: &Path, base: &Path, m: &Element) -> Result<MasterSetting
             force_input: g("forceInput")?,
             velocity_output: g("velocityOutput")?,
             velocity_input: g("velocityInput")?,
+            max_residual_ratio: match b.get("maxResidualRatio") {
+                Some(v) => parse_f64(file, "<PowerBond> maxResidualRatio", v)?,
+                None => DEFAULT_MAX_RESIDUAL_RATIO,
+            },
         });
+    }
+    for b in m.children_named("Bound") {
+        let variable = b.get("variable").ok_or_else(|| file_err(file, "<Bound> needs attribute variable"))?.to_string();
+        let min = b.get("min").map(|v| parse_f64(file, "<Bound> min", v)).transpose()?.unwrap_or(f64::NEG_INFINITY);
+        let max = b.get("max").map(|v| parse_f64(file, "<Bound> max", v)).transpose()?.unwrap_or(f64::INFINITY);
+        if min.is_nan() || max.is_nan() || !(min < max) {
+            return Err(file_err(file, format!("<Bound variable=\"{variable}\">: min {min} must be below max {max}")));
+        }
+        s.bounds.push(BoundDef { variable, min, max });
     }
     Ok(s)
 }
