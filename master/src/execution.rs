@@ -65,6 +65,9 @@ pub struct RunOptions {
     /// An unstable run (a tripped monitor) is still a success (for studies that map where a
     /// scheme breaks down); its run.json says "unstable" all the same.
     pub allow_unstable: bool,
+    /// Set (e.g. by a SIGINT handler) to stop the run at the end of the current step: the rows so
+    /// far are kept and run.json says "interrupted".
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Default for RunOptions {
@@ -87,6 +90,7 @@ impl Default for RunOptions {
             isolate: isolate::Options::none(),
             output: None,
             allow_unstable: false,
+            interrupt: None,
         }
     }
 }
@@ -109,6 +113,12 @@ pub enum ExecError {
     Initialization(RunError),
     #[error("{0}")]
     Io(String),
+    /// Stopped by [`RunOptions::interrupt`] before the first step.
+    #[error("interrupted before the run started; nothing was written")]
+    InterruptedBeforeRun,
+    /// Stopped by [`RunOptions::interrupt`] during the run; what was computed is kept.
+    #[error("interrupted at t = {last_time} s; results up to it were kept in {} and {}", csv.display(), json.display())]
+    Interrupted { last_time: f64, csv: PathBuf, json: PathBuf },
     /// The run failed part-way; what was computed is kept.
     #[error("run failed {error}; results up to t = {last_time} s were kept in {} and {}", csv.display(), json.display())]
     Run { error: RunError, last_time: f64, csv: PathBuf, json: PathBuf },
@@ -316,6 +326,10 @@ impl Execution {
         Ok(Execution { sys, settings, scheme, options, columns, bonds, watch, checks, finite, bounds })
     }
 
+    fn interrupted(&self) -> bool {
+        self.options.interrupt.as_ref().is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+    }
+
     /// Warnings found while loading (FMU description checks, unconnected inputs).
     pub fn warnings(&self) -> &[String] {
         &self.sys.warnings
@@ -329,6 +343,9 @@ impl Execution {
     /// FMI initialization and the static consistency checks: stage 2. With `skip_checks`, failed
     /// checks are returned as warnings in [`Initialized::failed_checks`] instead of an error.
     pub fn initialize(mut self) -> Result<Initialized, ExecError> {
+        if self.interrupted() {
+            return Err(ExecError::InterruptedBeforeRun);
+        }
         let s = &self.settings;
         let slaves = self.sys.take_slaves();
         let mut coupling = Coupling { slaves, links: self.sys.links.clone(), parameter_links: self.sys.parameter_links.clone() };
@@ -405,12 +422,19 @@ impl Initialized {
     /// status "failed" and returns [`ExecError::Run`].
     pub fn run(self, progress: &mut dyn FnMut(StepInfo)) -> Result<RunReport, ExecError> {
         let Initialized { mut exec, mut coupling, init_seconds, check_results, failed_checks } = self;
+        if exec.interrupted() {
+            return Err(ExecError::InterruptedBeforeRun);
+        }
         let s = exec.settings.clone();
         let names = exec.sys.names();
         let sys_name = exec.sys.file.name.clone();
         let out_dir = exec.options.output.clone().unwrap_or_else(|| output::default_output_dir(&sys_name));
         std::fs::create_dir_all(&out_dir).map_err(|e| ExecError::Io(format!("cannot create the output directory {}: {e}", out_dir.display())))?;
-        let csv_path = out_dir.join("results.csv");
+        // The run writes into a folder of its own inside the output folder and moves its files
+        // into place at the end (see `publish`), so that no failure destroys an earlier run.
+        let staging = out_dir.join(format!("run-in-progress-{}", std::process::id()));
+        std::fs::create_dir_all(&staging).map_err(|e| ExecError::Io(format!("cannot create {}: {e}", staging.display())))?;
+        let csv_path = staging.join("results.csv");
         let columns = std::mem::take(&mut exec.columns);
         let mut rec = Recorder::create(&csv_path, columns, s.every, matches!(exec.scheme, Scheme::Iterated { .. }), s.n_steps, &mut exec.watch)
             .map_err(|e| ExecError::Io(format!("cannot write {}: {e}", csv_path.display())))?;
@@ -420,7 +444,13 @@ impl Initialized {
         let (finite, bounds) = (&exec.finite, &exec.bounds);
         let mut trips: Vec<Trip> = Vec::new();
         let (mut nonfinite_seen, mut bound_seen) = (false, vec![false; bounds.len()]);
+        let interrupt = exec.options.interrupt.clone();
+        let mut was_interrupted = false;
         let (stats, result) = coupling.run_observed(&cfg, &exec.watch, &mut |info, obs| {
+            if info.step_index > 0 && interrupt.as_ref().is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+                was_interrupted = true;
+                return Err("interrupted".into());
+            }
             last_time = info.time;
             rec.record(info, obs)?;
             for b in bonds.iter_mut() {
@@ -504,6 +534,7 @@ impl Initialized {
             _ => None,
         };
         let result = if terminated.is_some() { Ok(()) } else { result };
+        let complete = result.is_ok();
 
         let sys = &exec.sys;
         let versions: Vec<_> = sys
@@ -522,6 +553,7 @@ impl Initialized {
             "system": sys.file.path.display().to_string(),
             "system_name": sys_name,
             "status": match (&result, &terminated) {
+                (Err(_), None) if was_interrupted => "interrupted".to_string(),
                 (Err(_), None) => "failed".to_string(),
                 _ if !trips.is_empty() => "unstable".to_string(),
                 (_, Some((inst, t))) => format!("terminated by FMU '{inst}' at t = {t} s"),
@@ -551,11 +583,59 @@ impl Initialized {
             "warnings": warnings,
             "isolated": names.iter().filter(|n| exec.options.isolate.covers(n)).collect::<Vec<_>>(),
         });
-        let json_path = out_dir.join("run.json");
-        output::write_json(&json_path, &record).map_err(|e| ExecError::Io(format!("cannot write {}: {e}", json_path.display())))?;
+        output::write_json(&staging.join("run.json"), &record).map_err(|e| ExecError::Io(format!("cannot write {}: {e}", staging.join("run.json").display())))?;
+        let (dir, kept_earlier) = publish(&staging, &out_dir, complete).map_err(|e| ExecError::Io(format!("cannot move the results into {}: {e}", out_dir.display())))?;
+        let (csv_path, json_path) = (dir.join("results.csv"), dir.join("run.json"));
+        if kept_earlier {
+            eprintln!("note: the earlier complete run in {} was kept; this run's results are in {}", out_dir.display(), dir.display());
+        }
+        if was_interrupted {
+            return Err(ExecError::Interrupted { last_time, csv: csv_path, json: json_path });
+        }
         match result {
             Ok(()) => Ok(RunReport { out_dir, csv_path, json_path, rows: rec.rows(), stats, settings: s, system_name: sys_name, unstable: trips, terminated, record }),
             Err(error) => Err(ExecError::Run { error, last_time, csv: csv_path, json: json_path }),
         }
     }
+}
+
+/// Whether `dir` holds a complete earlier run (its run.json says ok, unstable or terminated).
+fn holds_complete_run(dir: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(dir.join("run.json")) else { return false };
+    let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else { return false };
+    matches!(v["status"].as_str(), Some(s) if s == "ok" || s == "unstable" || s.starts_with("terminated"))
+}
+
+/// Moves a run's files from `staging` to where they belong; returns that folder, and whether an
+/// earlier complete run was kept instead of being replaced.
+///
+/// - A complete run (ok, unstable, terminated) replaces what `out_dir` held: results.csv, then
+///   run.json (each by rename, so each file is always whole), and the figures of the earlier run
+///   (`*.png`, made from results that are gone) are removed.
+/// - A run that failed or was interrupted replaces an earlier failed run the same way, but never a
+///   complete one: it then goes to `out_dir/incomplete/`, and the complete run stays.
+fn publish(staging: &Path, out_dir: &Path, complete: bool) -> std::io::Result<(PathBuf, bool)> {
+    let keep_earlier = !complete && holds_complete_run(out_dir);
+    let target = if keep_earlier { out_dir.join("incomplete") } else { out_dir.to_path_buf() };
+    if keep_earlier {
+        if target.exists() {
+            std::fs::remove_dir_all(&target)?;
+        }
+        std::fs::rename(staging, &target)?;
+        return Ok((target, true));
+    }
+    for f in ["results.csv", "run.json"] {
+        std::fs::rename(staging.join(f), target.join(f))?;
+    }
+    if let Ok(rd) = std::fs::read_dir(&target) {
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.extension().is_some_and(|x| x == "png") && p.is_file() {
+                let _ = std::fs::remove_file(&p);
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(target.join("incomplete"));
+    std::fs::remove_dir_all(staging)?;
+    Ok((target, false))
 }

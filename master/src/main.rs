@@ -119,6 +119,7 @@ impl RunOpts {
             isolate: self.isolation.options()?,
             output: self.output.clone(),
             allow_unstable: self.allow_unstable,
+            interrupt: None,
         })
     }
 }
@@ -175,6 +176,10 @@ fn main() {
     let r = match cli.command {
         Command::Run(a) => match cmd_run(a) {
             Ok(Verdict::Unstable) => std::process::exit(EXIT_UNSTABLE),
+            Err(e) if matches!(e.downcast_ref::<cosim::execution::ExecError>(), Some(cosim::execution::ExecError::Interrupted { .. } | cosim::execution::ExecError::InterruptedBeforeRun)) => {
+                eprintln!("error: {e:#}");
+                std::process::exit(128 + STOP_SIGNAL.load(std::sync::atomic::Ordering::SeqCst).max(2));
+            }
             other => other.map(|_| ()),
         },
         Command::Plot { dir } => cmd_plot(&dir),
@@ -189,6 +194,39 @@ fn main() {
 
 /// The exit code of a run that completed but that a monitor found unstable.
 const EXIT_UNSTABLE: i32 = 2;
+
+/// Set by SIGINT/SIGTERM: the run stops at the end of its current step.
+static STOP: std::sync::OnceLock<std::sync::Arc<std::sync::atomic::AtomicBool>> = std::sync::OnceLock::new();
+/// The signal that stopped the run (its exit code is 128 + it, as shells report).
+static STOP_SIGNAL: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
+
+#[cfg(target_os = "linux")]
+extern "C" fn on_stop_signal(sig: libc::c_int) {
+    // Only async-signal-safe operations: atomics, write(2), _exit(2).
+    if let Some(f) = STOP.get() {
+        if f.swap(true, std::sync::atomic::Ordering::SeqCst) {
+            // SAFETY: _exit is async-signal-safe.
+            unsafe { libc::_exit(128 + sig) };
+        }
+    }
+    STOP_SIGNAL.store(sig, std::sync::atomic::Ordering::SeqCst);
+    let msg = b"\ncosim: stopping at the end of the current step; the results so far are kept (again to quit at once)\n";
+    // SAFETY: write(2) to stderr with a valid buffer is async-signal-safe.
+    unsafe { libc::write(2, msg.as_ptr() as *const libc::c_void, msg.len()) };
+}
+
+/// Installs the SIGINT/SIGTERM handler and returns the flag it sets.
+fn stop_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
+    let f = STOP.get_or_init(|| std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false))).clone();
+    #[cfg(target_os = "linux")]
+    // SAFETY: installing a handler that only performs async-signal-safe operations.
+    unsafe {
+        let h = on_stop_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+        libc::signal(libc::SIGINT, h);
+        libc::signal(libc::SIGTERM, h);
+    }
+    f
+}
 
 /// How a completed run ended.
 enum Verdict {
@@ -320,7 +358,9 @@ fn cmd_check(path: &Path, opts: &RunOpts) -> Result<()> {
 }
 
 fn cmd_run(a: RunArgs) -> Result<Verdict> {
-    let exec = Execution::load(&a.system, a.opts.options()?)?;
+    let mut options = a.opts.options()?;
+    options.interrupt = Some(stop_flag());
+    let exec = Execution::load(&a.system, options)?;
     for w in exec.warnings() {
         eprintln!("warning: {w}");
     }

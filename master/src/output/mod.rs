@@ -104,6 +104,8 @@ pub struct Recorder {
     rows: u64,
     /// each column's place in the run's observation
     handles: Vec<Handle>,
+    /// set by the writer thread when a write failed (a full disk): the run stops
+    failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
     last_written: Option<u64>,
     n_steps: u64,
     pending: Vec<Vec<Cell>>,
@@ -129,37 +131,46 @@ fn write_cell(w: &mut impl std::io::Write, c: &Cell) -> std::io::Result<()> {
     }
 }
 
-fn writer_thread(file: std::fs::File, rx: std::sync::mpsc::Receiver<Msg>) -> std::io::Result<()> {
+/// Formats each batch of rows into a buffer and writes it with one `write_all`, so that the file
+/// grows by whole rows only: a run killed (even by SIGKILL) leaves a file that ends on a row
+/// boundary, except when the kernel itself cuts a write short (a full disk), which
+/// [`read_csv`] tolerates. A failed write is remembered in `failed` so that the stepping stops.
+fn writer_thread(mut file: std::fs::File, rx: std::sync::mpsc::Receiver<Msg>, failed: std::sync::Arc<std::sync::atomic::AtomicBool>) -> std::io::Result<()> {
     use std::io::Write;
-    let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+    let mut buf: Vec<u8> = Vec::with_capacity(1 << 20);
     let mut result = Ok(());
     for msg in rx {
         match msg {
             Msg::Rows(rows) => {
+                if result.is_err() {
+                    continue;
+                }
+                buf.clear();
                 for cells in rows {
-                    if result.is_err() {
-                        break;
-                    }
-                    let mut r = Ok(());
                     for (k, c) in cells.iter().enumerate() {
                         if k > 0 {
-                            r = r.and_then(|_| w.write_all(b","));
+                            buf.push(b',');
                         }
-                        r = r.and_then(|_| write_cell(&mut w, c));
+                        // writing into a Vec cannot fail
+                        let _ = write_cell(&mut buf, c);
                     }
-                    result = r.and_then(|_| w.write_all(b"\n"));
+                    buf.push(b'\n');
+                }
+                result = file.write_all(&buf);
+                if result.is_err() {
+                    failed.store(true, std::sync::atomic::Ordering::Release);
                 }
             }
             Msg::Flush(ack) => {
                 let r = match &result {
-                    Ok(()) => w.flush(),
+                    Ok(()) => file.flush(),
                     Err(e) => Err(std::io::Error::new(e.kind(), e.to_string())),
                 };
                 let _ = ack.send(r);
             }
         }
     }
-    result.and_then(|_| w.flush())
+    result.and_then(|_| file.flush())
 }
 
 impl Recorder {
@@ -168,7 +179,9 @@ impl Recorder {
     pub fn create(path: &Path, columns: Vec<Column>, every: u64, iterations_column: bool, n_steps: u64, watch: &mut Watch) -> std::io::Result<Recorder> {
         let f = std::fs::File::create(path)?;
         let (tx, rx) = std::sync::mpsc::sync_channel::<Msg>(4096);
-        let writer = std::thread::Builder::new().name("results.csv".into()).spawn(move || writer_thread(f, rx))?;
+        let failed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let failed2 = failed.clone();
+        let writer = std::thread::Builder::new().name("results.csv".into()).spawn(move || writer_thread(f, rx, failed2))?;
         let mut header = vec![Cell::S("time".to_string())];
         header.extend(columns.iter().map(|c| Cell::S(c.header.clone())));
         if iterations_column {
@@ -184,6 +197,7 @@ impl Recorder {
             iterations_column,
             rows: 0,
             handles,
+            failed,
             last_written: None,
             n_steps,
             pending: Vec::with_capacity(BATCH),
@@ -200,6 +214,9 @@ impl Recorder {
 
     /// Records one communication point if it is selected by the decimation.
     pub fn record(&mut self, info: StepInfo, obs: &Observation) -> Result<(), String> {
+        if self.failed.load(std::sync::atomic::Ordering::Acquire) {
+            return Err("writing the results failed (is the disk full?); the rows written before were kept".into());
+        }
         if info.step_index % self.every != 0 && info.step_index != self.n_steps {
             return Ok(());
         }
@@ -334,12 +351,22 @@ impl BondAccumulator {
 }
 
 /// Reads a results CSV into headers and numeric columns (non-numeric cells become NaN).
+/// A last row with fewer fields than the header (a run killed or a disk full in the middle of a
+/// write) is left out; a short row anywhere else is an error.
 pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut r = csv::ReaderBuilder::new().flexible(true).from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let headers: Vec<String> = r.headers().map_err(|e| format!("{}: {e}", path.display()))?.iter().map(str::to_string).collect();
     let mut cols = vec![Vec::new(); headers.len()];
-    for rec in r.records() {
+    let mut records = r.records().peekable();
+    while let Some(rec) = records.next() {
         let rec = rec.map_err(|e| format!("{}: {e}", path.display()))?;
+        if rec.len() != headers.len() {
+            if records.peek().is_none() {
+                eprintln!("{}: the last row is cut ({} of {} fields; the run was interrupted); it is left out", path.display(), rec.len(), headers.len());
+                break;
+            }
+            return Err(format!("{}: row {} has {} fields, the header {}", path.display(), rec.position().map(|p| p.line()).unwrap_or(0), rec.len(), headers.len()));
+        }
         for (k, f) in rec.iter().enumerate() {
             if k < cols.len() {
                 cols[k].push(f.parse::<f64>().unwrap_or(f64::NAN));
@@ -350,10 +377,24 @@ pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
 }
 
 /// Writes pretty JSON.
+/// Writes pretty JSON atomically: into a temporary file beside `path`, synced, then renamed, so
+/// that `path` holds either the old or the whole new record, never a part (a full disk leaves the
+/// old file and returns the error).
 pub fn write_json(path: &Path, v: &serde_json::Value) -> std::io::Result<()> {
-    let mut f = std::fs::File::create(path)?;
-    f.write_all(serde_json::to_string_pretty(v).map_err(std::io::Error::other)?.as_bytes())?;
-    f.write_all(b"\n")
+    let mut text = serde_json::to_string_pretty(v).map_err(std::io::Error::other)?;
+    text.push('\n');
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "run.json".into());
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let r = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if r.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    r
 }
 
 /// Value as JSON.

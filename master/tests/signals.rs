@@ -1,0 +1,173 @@
+//! Runs that lose nothing (issue "runs an engineer can leave unattended"): Ctrl-C and SIGTERM
+//! stop at the end of a step with whole rows and a run.json that says "interrupted"; a second
+//! signal quits at once; SIGKILL leaves whole rows that `cosim plot` reads; a failed or
+//! interrupted run never replaces an earlier complete one; temp dirs are removed.
+
+mod common;
+use common::*;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn ssd(dir: &Path) -> std::path::PathBuf {
+    oscillator_fmu(dir, "oscillator.fmu", |s| s);
+    let p = dir.join("long.ssd");
+    std::fs::write(
+        &p,
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="long"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon">
+<ssd:System name="sys"><ssd:Elements>
+<ssd:Component name="osc1" source="oscillator.fmu" type="application/x-fmu-sharedlibrary"/>
+</ssd:Elements></ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="100000"/>
+<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master"><cosim:Master xmlns:cosim="urn:org.riser-cosim:master" step="0.0001"/></ssc:Annotation></ssd:Annotations>
+</ssd:SystemStructureDescription>
+"#,
+    )
+    .unwrap();
+    p
+}
+
+fn signal(pid: u32, sig: &str) {
+    assert!(Command::new("kill").args([&format!("-{sig}"), &pid.to_string()]).status().unwrap().success());
+}
+
+/// Starts a long run, waits until it has written rows, sends `sigs` (0.05 s apart) and returns
+/// its exit code and stderr.
+fn interrupted_run(dir: &Path, out: &Path, tmp: &Path, sigs: &[&str]) -> (Option<i32>, String, Duration) {
+    let ssd = ssd(dir);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["run", ssd.to_str().unwrap(), "--quiet", "--every", "1000", "--output", out.to_str().unwrap()])
+        .env("TMPDIR", tmp)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    // rows appear once the first batch has been written
+    while t0.elapsed() < Duration::from_secs(20) {
+        let written = std::fs::read_dir(out).ok().into_iter().flatten().flatten().any(|e| {
+            e.file_name().to_string_lossy().starts_with("run-in-progress") && std::fs::metadata(e.path().join("results.csv")).map(|m| m.len() > 5000).unwrap_or(false)
+        });
+        if written {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let ts = Instant::now();
+    for s in sigs {
+        signal(child.id(), s);
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().unwrap();
+    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned(), ts.elapsed())
+}
+
+fn whole_rows(csv: &Path) -> usize {
+    let text = std::fs::read_to_string(csv).unwrap();
+    assert!(text.ends_with('\n'), "the file ends in a cut row");
+    let mut lines = text.lines();
+    let n = lines.next().unwrap().split(',').count();
+    let mut rows = 0;
+    for l in lines {
+        assert_eq!(l.split(',').count(), n, "a cut row: {l}");
+        rows += 1;
+    }
+    rows
+}
+
+#[test]
+fn sigint_and_sigterm_stop_at_a_step_and_keep_whole_rows() {
+    for (sig, code) in [("INT", 130), ("TERM", 143)] {
+        let dir = tempfile::tempdir().unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        let (rc, err, _) = interrupted_run(dir.path(), &out, tmp.path(), &[sig]);
+        assert_eq!(rc, Some(code), "SIG{sig}: {err}");
+        assert!(err.contains("interrupted at t ="), "SIG{sig}: {err}");
+        let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+        assert_eq!(rj["status"], "interrupted");
+        assert!(whole_rows(&out.join("results.csv")) > 0);
+        assert_eq!(rj["rows"].as_u64().unwrap() as usize, whole_rows(&out.join("results.csv")));
+        assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0, "SIG{sig}: temp dirs left");
+        let plot = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["plot", out.to_str().unwrap()]).output().unwrap();
+        assert!(plot.status.success(), "{}", String::from_utf8_lossy(&plot.stderr));
+    }
+}
+
+#[test]
+fn second_ctrl_c_quits_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let (rc, _, took) = interrupted_run(dir.path(), &out, tmp.path(), &["INT", "INT"]);
+    assert_eq!(rc, Some(130));
+    assert!(took < Duration::from_secs(5), "took {took:?}");
+}
+
+#[test]
+fn sigkill_leaves_whole_rows_that_plot_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let (rc, _, _) = interrupted_run(dir.path(), &out, tmp.path(), &["KILL"]);
+    assert_eq!(rc, None, "killed by a signal");
+    let staged = std::fs::read_dir(&out).unwrap().flatten().find(|e| e.file_name().to_string_lossy().starts_with("run-in-progress")).unwrap().path();
+    assert!(whole_rows(&staged.join("results.csv")) > 0);
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["plot", staged.to_str().unwrap()]).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+}
+
+/// `cosim plot` reads a file whose last row was cut (a full disk can cut a write).
+#[test]
+fn plot_reads_a_file_whose_last_row_is_cut() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("results.csv"), "time,a,b\n0,1,2\n0.1,1.5,2.5\n0.2,1.").unwrap();
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["plot", dir.path().to_str().unwrap()]).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("last row is cut"));
+}
+
+/// A failed or interrupted run into a folder that holds a complete run leaves that run as it
+/// was (it used to overwrite its results.csv and leave the old run.json beside it).
+#[test]
+fn interrupted_run_never_replaces_an_earlier_complete_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let ssd = ssd(dir.path());
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["run", ssd.to_str().unwrap(), "--quiet", "--stop", "1", "--output", out.to_str().unwrap()]).output().unwrap();
+    assert!(r.status.success());
+    let before = std::fs::read(out.join("results.csv")).unwrap();
+    std::fs::write(out.join("fig.png"), b"old figure").unwrap();
+    let (rc, err, _) = interrupted_run(dir.path(), &out, tmp.path(), &["INT"]);
+    assert_eq!(rc, Some(130), "{err}");
+    assert!(err.contains("earlier complete run") && err.contains("incomplete"), "{err}");
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before, "the complete run was changed");
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(rj["status"], "ok");
+    assert!(out.join("fig.png").exists(), "the complete run's figure was removed");
+    let inc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("incomplete/run.json")).unwrap()).unwrap();
+    assert_eq!(inc["status"], "interrupted");
+    // a new complete run replaces all of it, stale figures included
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["run", ssd.to_str().unwrap(), "--quiet", "--stop", "0.5", "--output", out.to_str().unwrap()]).output().unwrap();
+    assert!(r.status.success());
+    assert!(!out.join("fig.png").exists() && !out.join("incomplete").exists());
+    assert_ne!(std::fs::read(out.join("results.csv")).unwrap(), before);
+}
+
+/// run.json is written atomically: a reader never sees a partial file, and no temp file stays.
+#[test]
+fn run_json_is_written_atomically() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("run.json");
+    cosim::output::write_json(&p, &serde_json::json!({"status": "ok"})).unwrap();
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert_eq!(left.len(), 1, "{left:?}");
+    // a folder where the file should be: the write fails and says so
+    let d = dir.path().join("dir.json");
+    std::fs::create_dir(&d).unwrap();
+    assert!(cosim::output::write_json(&d, &serde_json::json!({})).is_err());
+}
