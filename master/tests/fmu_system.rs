@@ -528,3 +528,18 @@ fn large_step_waves_2m_is_unstable() {
         }
     }
 }
+
+/// Issue "runs an engineer can leave unattended": `--set` on a parameter-linked variable was
+/// silently ignored (the link overwrote it) and listed as applied. Now it is an error that
+/// names the link, and so is `--set` on a connected input.
+#[test]
+fn set_on_a_linked_target_is_an_error_not_ignored() {
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[connection("osc1.x_start", "osc2.x0")], &[]).replace(&param("x0", "Real", &X20.to_string()), ""));
+    for (set, needle) in [("osc2.x0=3", "parameter link from osc1.x_start"), ("osc2.port.velocity=1", "connection from osc1.v")] {
+        for cmd in ["run", "check"] {
+            let (ok, _, err) = cosim(&[cmd, fx.ssd.to_str().unwrap(), "--set", set, "--output", fx.dir.path().join("o").to_str().unwrap()]);
+            assert!(!ok, "{cmd} --set {set} accepted");
+            assert!(err.contains(needle) && err.contains("ignored"), "{cmd} --set {set}: {err}");
+        }
+    }
+}

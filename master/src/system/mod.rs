@@ -798,7 +798,35 @@ impl LoadedSystem {
             if !matches!(rv.var.causality, Causality::Parameter | Causality::Input) {
                 return Err(check(format!("--set '{o}': {lhs} has causality {} and cannot be set", rv.var.causality)));
             }
-            put(VarRef { slave: rv.slave, vr: rv.var.value_reference }, v, lhs.trim().to_string(), "--set".into(), &mut values);
+            // A value the system sets itself would be overwritten: a parameter link at
+            // initialization, a connection at every step. Refuse instead of ignoring it.
+            let target = VarRef { slave: rv.slave, vr: rv.var.value_reference };
+            let source_name = |l: &Link| -> String {
+                let var = fmus[l.from.slave]
+                    .description
+                    .model_variables
+                    .iter()
+                    .find(|v| v.value_reference == l.from.vr && var_type(v) == l.ty)
+                    .map(|v| v.name.clone())
+                    .unwrap_or_else(|| format!("vr {}", l.from.vr));
+                format!("{}.{var}", file.components[l.from.slave].name)
+            };
+            if let Some(l) = parameter_links.iter().find(|l| l.to == target && l.ty == t) {
+                return Err(check(format!(
+                    "--set '{o}': {} is set by the parameter link from {} at initialization, so the value would be ignored; change the parameters that determine {} instead, or remove the link from the system file",
+                    lhs.trim(),
+                    source_name(l),
+                    source_name(l)
+                )));
+            }
+            if let Some(l) = links.iter().find(|l| l.to == target && l.ty == t) {
+                return Err(check(format!(
+                    "--set '{o}': {} is the input of the connection from {}, which sets it at every step, so the value would be ignored; remove the connection to drive it by hand",
+                    lhs.trim(),
+                    source_name(l)
+                )));
+            }
+            put(target, v, lhs.trim().to_string(), "--set".into(), &mut values);
         }
 
         let mut instances = Vec::new();
