@@ -581,6 +581,7 @@ impl Initialized {
             "plots": sys.file.settings.plots,
             "consistency_checks": check_results,
             "warnings": warnings,
+            "open_inputs": sys.open_inputs.iter().map(|(n, v, r)| serde_json::json!({"input": n, "start_value": v, "reason": r})).collect::<Vec<_>>(),
             "isolated": names.iter().filter(|n| exec.options.isolate.covers(n)).collect::<Vec<_>>(),
         });
         output::write_json(&staging.join("run.json"), &record).map_err(|e| ExecError::Io(format!("cannot write {}: {e}", staging.join("run.json").display())))?;

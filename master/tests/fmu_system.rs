@@ -543,3 +543,60 @@ fn set_on_a_linked_target_is_an_error_not_ignored() {
         }
     }
 }
+
+/// Inputs left open on purpose are declared (<cosim:OpenInput>) and reported once, in run.json,
+/// instead of a warning on every run; a declared input that is connected is an error; the
+/// warning for an undeclared one shows the start value of any type.
+#[test]
+fn open_inputs_are_declared_not_warned() {
+    // osc1.force and osc2.port.velocity are connected; the oscillator has no other input, so
+    // cut the force connection to leave one open
+    let open = |decl: &'static str| {
+        move |f: &str| {
+            two_oscillator_ssd(f, &[], &[])
+                .replace(r#"<ssd:Connection startElement="osc2" startConnector="port.force" endElement="osc1" endConnector="force"/>"#, "")
+                .replace(r#"<cosim:PowerBond name="spring" forceOutput="osc2.port.force" forceInput="osc1.force" velocityOutput="osc1.v" velocityInput="osc2.port.velocity"/>"#, "")
+                // each oscillator has both inputs; the unused one of each mode is open anyway
+                .replace("</cosim:Master>", &format!(r#"<cosim:OpenInput variable="osc1.port.velocity"/><cosim:OpenInput variable="osc2.force"/>{decl}</cosim:Master>"#))
+        }
+    };
+    let fx = fixture_with(open(""));
+    let out = fx.dir.path().join("o");
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    assert!(err.contains("input 'osc1.force' is not connected; it keeps its start value 0"), "{err}");
+    let fx = fixture_with(open(r#"<cosim:OpenInput variable="osc1.force" reason="driven by nothing in this test"/>"#));
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    assert!(!err.contains("warning"), "{err}");
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    let declared: Vec<_> = rj["open_inputs"].as_array().unwrap().iter().map(|o| (o["input"].as_str().unwrap().to_string(), o["reason"].as_str().unwrap().to_string())).collect();
+    assert!(declared.contains(&("osc1.force".to_string(), "driven by nothing in this test".to_string())), "{declared:?}");
+    let fx = fixture_with(open(r#"<cosim:OpenInput variable="osc2.port.velocity"/>"#));
+    let (ok, _, err) = cosim(&["check", fx.ssd.to_str().unwrap()]);
+    assert!(!ok && err.contains("the input is connected"), "{err}");
+}
+
+/// A shipped example prints no warning (`cosim check` on each; needs `cargo xtask fmu`).
+#[test]
+fn shipped_examples_print_no_warning() {
+    let root = workspace_root();
+    if !root.join("target/fmu/riser_platform.fmu").is_file() {
+        eprintln!("the FMUs are not built (cargo xtask fmu): skipped");
+        return;
+    }
+    let mut files: Vec<_> = std::fs::read_dir(root.join("examples")).unwrap().flatten().map(|e| e.path()).collect();
+    files.extend(std::fs::read_dir(root.join("examples/study")).unwrap().flatten().map(|e| e.path()));
+    let mut checked = 0;
+    for f in files.iter().filter(|p| p.extension().is_some_and(|e| e == "ssd")) {
+        // the oscillator benchmark needs the benchmark's own FMU (cargo xtask bench)
+        if f.file_name().unwrap() == "bench-oscillators.ssd" {
+            continue;
+        }
+        let (ok, stdout, err) = cosim(&["check", f.to_str().unwrap(), "--stop", "1"]);
+        assert!(ok, "{}: {err}", f.display());
+        assert!(!stdout.contains("warning") && !err.contains("warning"), "{}: {stdout}{err}", f.display());
+        checked += 1;
+    }
+    assert!(checked >= 9, "only {checked} examples");
+}

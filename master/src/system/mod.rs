@@ -124,6 +124,13 @@ pub struct BondDef {
 /// one exceeds 1.7 (20 ms and more), see docs/reliability.md.
 pub const DEFAULT_MAX_RESIDUAL_RATIO: f64 = 0.5;
 
+/// An input left unconnected on purpose: `cosim` does not warn about it and lists it in run.json.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OpenInputDef {
+    pub variable: String,
+    pub reason: String,
+}
+
 /// A bound on a variable, declared in the master annotation (`<cosim:Bound variable=… min=…
 /// max=…/>`): leaving it marks the run unstable. It is meant for what no sound run can do (a
 /// numerical divergence), not for acceptance criteria.
@@ -147,6 +154,8 @@ pub struct MasterSettings {
     pub checks: Vec<ConsistencyCheck>,
     pub bonds: Vec<BondDef>,
     pub bounds: Vec<BoundDef>,
+    /// Inputs left unconnected on purpose (`<cosim:OpenInput variable=… reason=…/>`).
+    pub open_inputs: Vec<OpenInputDef>,
     /// The figures `cosim plot` draws (`<cosim:Plots>`, inline or from a file).
     pub plots: Option<crate::output::plotspec::PlotSpec>,
     /// The plot description file, when it is one (an .ssp archive must carry it).
@@ -526,6 +535,10 @@ fn parse_settings(file: &Path, base: &Path, m: &Element) -> Result<MasterSetting
             },
         });
     }
+    for o in m.children_named("OpenInput") {
+        let variable = o.get("variable").ok_or_else(|| file_err(file, "<OpenInput> needs attribute variable"))?.to_string();
+        s.open_inputs.push(OpenInputDef { variable, reason: o.get("reason").unwrap_or("").to_string() });
+    }
     for b in m.children_named("Bound") {
         let variable = b.get("variable").ok_or_else(|| file_err(file, "<Bound> needs attribute variable"))?.to_string();
         let min = b.get("min").map(|v| parse_f64(file, "<Bound> min", v)).transpose()?.unwrap_or(f64::NEG_INFINITY);
@@ -579,6 +592,8 @@ pub struct LoadedSystem {
     /// Human-readable (instance.variable = value, origin) of `values`.
     pub value_log: Vec<(String, String, String)>,
     pub warnings: Vec<String>,
+    /// Inputs left open on purpose (declared in the annotation): name, start value, reason.
+    pub open_inputs: Vec<(String, String, String)>,
 }
 
 /// A resolved variable reference.
@@ -730,18 +745,36 @@ impl LoadedSystem {
             fed.push((b.slave, b.var.value_reference, tb, format!("{}.{}", con.start_element, con.start_connector)));
         }
         // unconnected inputs
+        let mut open_inputs: Vec<(String, String, String)> = Vec::new();
+        for o in &file.settings.open_inputs {
+            let (inst, var) = o.variable.split_once('.').ok_or_else(|| check(format!("<OpenInput variable=\"{}\">: the name must be instance.variable", o.variable)))?;
+            let rv = lookup(inst, var, "<OpenInput>")?;
+            if rv.var.causality != Causality::Input {
+                return Err(check(format!("<OpenInput variable=\"{}\">: it is not an input (causality {})", o.variable, rv.var.causality)));
+            }
+            if fed.iter().any(|(s, r, t, _)| *s == rv.slave && *r == rv.var.value_reference && *t == var_type(&rv.var)) {
+                return Err(check(format!("<OpenInput variable=\"{}\">: the input is connected; remove the declaration or the connection", o.variable)));
+            }
+        }
         for (i, f) in fmus.iter().enumerate() {
             for v in &f.description.model_variables {
                 if v.causality == Causality::Input && !fed.iter().any(|(s, r, t, _)| *s == i && *r == v.value_reference && *t == var_type(v)) {
-                    warnings.push(format!(
-                        "input '{}.{}' is not connected; it keeps its start value{}",
-                        file.components[i].name,
-                        v.name,
-                        match &v.kind {
-                            VarKind::Real(r) => r.start.map(|s| format!(" {s}")).unwrap_or_default(),
-                            _ => String::new(),
-                        }
-                    ));
+                    let full = format!("{}.{}", file.components[i].name, v.name);
+                    let start = match &v.kind {
+                        VarKind::Real(r) => r.start.map(|s| s.to_string()),
+                        VarKind::Integer(a) => a.start.map(|s| s.to_string()),
+                        VarKind::Enumeration(a) => a.start.map(|s| s.to_string()),
+                        VarKind::Boolean(a) => a.start.map(|s| s.to_string()),
+                        VarKind::String(a) => a.start.as_ref().map(|s| format!("\"{s}\"")),
+                    };
+                    let start_text = start.clone().unwrap_or_else(|| "(none declared)".to_string());
+                    match file.settings.open_inputs.iter().find(|o| o.variable == full) {
+                        // left open on purpose: reported once, in run.json
+                        Some(o) => open_inputs.push((full, start_text, o.reason.clone())),
+                        None => warnings.push(format!(
+                            "input '{full}' is not connected; it keeps its start value {start_text} (declare <cosim:OpenInput variable=\"{full}\"/> in the master annotation if that is intended)"
+                        )),
+                    }
                 }
             }
         }
@@ -840,7 +873,7 @@ impl LoadedSystem {
                 }
             }
         }
-        Ok(LoadedSystem { file, fmus, instances, isolated, links, parameter_links, values, value_log, warnings })
+        Ok(LoadedSystem { file, fmus, instances, isolated, links, parameter_links, values, value_log, warnings, open_inputs })
     }
 
     /// Takes the instances out, in process and isolated, as slaves in system order.
