@@ -255,7 +255,9 @@ proptest! {
 #[test]
 fn valid_inputs_parse_and_descriptions_round_trip() {
     for (name, text) in systems() {
-        SystemFile::parse(Path::new(name), &root().join("examples"), text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // relative references (FMUs, the plot description) resolve against the file's folder
+        let base = Path::new(name).parent().map(Path::to_path_buf).unwrap_or_else(|| root().join("examples"));
+        SystemFile::parse(Path::new(name), &base, text).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
     for (name, text) in descriptions() {
         let md = ModelDescription::from_xml(text).unwrap_or_else(|e| panic!("{name}: {e}"));
