@@ -221,6 +221,9 @@ pub fn resolve(file: &SystemFile, o: &RunOptions) -> Result<Settings, ExecError>
             )));
         }
     }
+    if !o.order.is_empty() && scheme != "gauss-seidel" {
+        return Err(ExecError::Settings(format!("--order sets the Gauss–Seidel order, but the scheme is {scheme}; drop --order or use --scheme gauss-seidel")));
+    }
     let order = if o.order.is_empty() { ms.order.clone() } else { o.order.clone() };
     Ok(Settings { start, stop, step, n_steps, scheme, order, extrapolation, tolerance, max_iterations, acceleration, every: o.every })
 }
@@ -237,6 +240,8 @@ pub struct Execution {
     checks: Vec<(ConsistencyCheck, ResolvedVar, ResolvedVar)>,
     /// Every recorded real (checked for non-finite values each step) and the declared bounds.
     finite: Vec<(crate::algorithm::Handle, String)>,
+    /// The recorded columns and their units (run.json "columns": the units of results.csv).
+    column_units: Vec<(String, String)>,
     bounds: Vec<(crate::algorithm::Handle, crate::system::BoundDef)>,
 }
 
@@ -298,6 +303,13 @@ impl Execution {
             };
             bonds.push(BondAccumulator::new(&b.name, [r(&b.force_output)?, r(&b.force_input)?, r(&b.velocity_output)?, r(&b.velocity_input)?], &mut watch));
         }
+        let column_units: Vec<(String, String)> = columns
+            .iter()
+            .map(|c| {
+                let unit = sys.resolve(&c.header).and_then(|v| v.var.unit().map(str::to_string).or_else(|| declared_type_unit(&sys, &v))).unwrap_or_default();
+                (c.header.clone(), unit)
+            })
+            .collect();
         let mut finite = Vec::new();
         for c in columns.iter().filter(|c| c.ty == VarType::Real) {
             finite.push((watch.add(crate::algorithm::VarRef { slave: c.slave, vr: c.vr }, VarType::Real), c.header.clone()));
@@ -323,7 +335,7 @@ impl Execution {
                 Ok((c.clone(), ra, rb))
             })
             .collect::<Result<_, ExecError>>()?;
-        Ok(Execution { sys, settings, scheme, options, columns, bonds, watch, checks, finite, bounds })
+        Ok(Execution { sys, settings, scheme, options, columns, bonds, watch, checks, finite, column_units, bounds })
     }
 
     fn interrupted(&self) -> bool {
@@ -581,6 +593,9 @@ impl Initialized {
             "plots": sys.file.settings.plots,
             "consistency_checks": check_results,
             "warnings": warnings,
+            "columns": std::iter::once(serde_json::json!({"name": "time", "unit": "s"})).chain(exec.column_units.iter().map(|(n, u)| serde_json::json!({"name": n, "unit": u}))).collect::<Vec<_>>(),
+            "units": {"start": "s", "stop": "s", "step": "s", "last_recorded_time": "s", "failed_at_time": "s", "initialization_seconds": "s (wall clock)",
+                      "statistics": "seconds of wall clock", "power_bonds": "J (energies), 1 (residual ratio)"},
             "open_inputs": sys.open_inputs.iter().map(|(n, v, r)| serde_json::json!({"input": n, "start_value": v, "reason": r})).collect::<Vec<_>>(),
             "isolated": names.iter().filter(|n| exec.options.isolate.covers(n)).collect::<Vec<_>>(),
         });
@@ -639,4 +654,15 @@ fn publish(staging: &Path, out_dir: &Path, complete: bool) -> std::io::Result<(P
     let _ = std::fs::remove_dir_all(target.join("incomplete"));
     std::fs::remove_dir_all(staging)?;
     Ok((target, false))
+}
+
+/// The unit of a Real variable declared through its type definition (`declaredType`), if any.
+fn declared_type_unit(sys: &LoadedSystem, v: &ResolvedVar) -> Option<String> {
+    let fmi2::description::VarKind::Real(a) = &v.var.kind else { return None };
+    let name = a.declared_type.as_deref()?;
+    let t = sys.fmus[v.slave].description.type_definitions.iter().find(|t| t.name == name)?;
+    match &t.kind {
+        fmi2::description::VarKind::Real(r) => r.unit.clone(),
+        _ => None,
+    }
 }

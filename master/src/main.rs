@@ -46,8 +46,10 @@ struct RunOpts {
     #[arg(long, short)]
     output: Option<PathBuf>,
     #[arg(long, allow_negative_numbers = true)]
+    /// Start time [s] (default: the system's DefaultExperiment startTime, else 0)
     start: Option<f64>,
     #[arg(long, allow_negative_numbers = true)]
+    /// Stop time [s] (default: the system's DefaultExperiment stopTime)
     stop: Option<f64>,
     /// Communication step [s]
     #[arg(long, allow_negative_numbers = true)]
@@ -152,9 +154,15 @@ enum Command {
     #[command(after_help = "Exit codes: 0 the run completed and no monitor tripped (or --allow-unstable); 1 an error: a bad file or setting (nothing written), or a run that failed part-way (rows and run.json kept); 2 the run completed but a monitor found it unstable: a non-finite value, a bound of the system file left, a power-bond residual above its limit, or too many steps at the iteration limit (rows and run.json kept, status \"unstable\").")]
     Run(RunArgs),
     /// Write PNG plots for a results directory
-    Plot { dir: PathBuf },
+    Plot {
+        /// A results folder written by `cosim run` (results.csv, and run.json for the plot description)
+        dir: PathBuf,
+    },
     /// Show an FMU's variables, capabilities and default experiment
-    Info { fmu: PathBuf },
+    Info {
+        /// An FMU archive (.fmu); only its modelDescription.xml is read
+        fmu: PathBuf,
+    },
     /// Check an FMU, or a system file with the options of `run`: everything `run` does before its
     /// first step (settings, FMUs, instantiation, initialization, consistency checks)
     Check {

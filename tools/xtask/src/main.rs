@@ -240,7 +240,10 @@ fn main() -> Result<()> {
         Some("study") => study::run(),
         Some("bench") => bench::run(),
         Some("venv") => venv().map(|p| println!("{}", p.display())),
-        _ => {
+        other => {
+            if let Some(t) = other {
+                eprintln!("xtask: unknown task '{t}'");
+            }
             eprintln!("usage: cargo xtask <fmu|test|demo|figures|venv|study|bench>\n  fmu   build and package the FMUs into target/fmu/\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  figures  run the five scenarios and copy their plots to docs/img/\n  venv  create the Python venv with the pinned FMPy and print its python\n  study coupling study (docs/model.md §6) → docs/coupling-study.md, docs/img/study-*.png (--reuse: keep unchanged runs)\n  bench benchmarks of the five scenarios and the FMPy master → docs/benchmarks.md");
             std::process::exit(2)
         }
