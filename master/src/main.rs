@@ -27,7 +27,6 @@ enum SchemeArg {
 enum AccelArg {
     None,
     Aitken,
-    IqnIls,
 }
 
 #[derive(clap::Args)]
@@ -111,7 +110,6 @@ impl RunOpts {
             acceleration: self.acceleration.map(|a| match a {
                 AccelArg::None => "none".to_string(),
                 AccelArg::Aitken => "aitken".to_string(),
-                AccelArg::IqnIls => "iqn-ils".to_string(),
             }),
             set: self.set.clone(),
             vars: self.vars.clone(),

@@ -600,3 +600,16 @@ fn shipped_examples_print_no_warning() {
     }
     assert!(checked >= 9, "only {checked} examples");
 }
+
+/// Issue "runs an engineer can leave unattended": `--acceleration iqn-ils`, which the README
+/// advertised, failed on every scenario within the first steps. It is withdrawn from the CLI and
+/// the system file, with a message that says what to use.
+#[test]
+fn iqn_ils_is_withdrawn_with_a_message() {
+    let fx = fixture();
+    let (ok, _, err) = cosim(&["run", fx.ssd.to_str().unwrap(), "--scheme", "iterated", "--acceleration", "iqn-ils"]);
+    assert!(!ok && err.contains("invalid value 'iqn-ils'"), "{err}");
+    let fx = fixture_with(|f| two_oscillator_ssd(f, &[], &[]).replace(r#"scheme="gauss-seidel""#, r#"scheme="iterated" acceleration="iqn-ils""#));
+    let (ok, _, err) = cosim(&["check", fx.ssd.to_str().unwrap()]);
+    assert!(!ok && err.contains("withdrawn") && err.contains("aitken"), "{err}");
+}

@@ -113,11 +113,13 @@ pub enum StepError {
     #[error("tensioner step size {h} s is not a positive finite number")]
     InvalidStepSize { h: f64 },
     /// The state left the physical range (gas volume, pressure or temperature not positive).
-    #[error("tensioner state became non-physical at t = {t} s: {what}; the step was not taken")]
-    NonPhysical { t: f64, what: String },
+    /// `into_step`: how far into the communication step (the host's clock gives the step's
+    /// start, so the message carries one clock only).
+    #[error("tensioner state became non-physical {into_step:.6} s into the step: {what}; the step was not taken")]
+    NonPhysical { into_step: f64, what: String },
     /// The integrator could not make progress (step size underflow or sub-step budget).
-    #[error("tensioner integrator failed at t = {t} s: {what}; the step was not taken")]
-    Integrator { t: f64, what: String },
+    #[error("tensioner integrator failed {into_step:.6} s into the step: {what}; the step was not taken")]
+    Integrator { into_step: f64, what: String },
 }
 
 /// Integrator counters (for diagnostics and benchmarks).
@@ -702,7 +704,7 @@ impl Tensioner {
         while tau < h {
             if budget == 0 {
                 return Err(StepError::Integrator {
-                    t: t0 + tau,
+                    into_step: tau,
                     what: format!("more than {MAX_SUBSTEPS} sub-steps in one step"),
                 });
             }
@@ -723,7 +725,7 @@ impl Tensioner {
             }
             if !(hh > 1.0e-14 * (1.0 + (t0 + tau).abs())) && hh < remaining {
                 return Err(StepError::Integrator {
-                    t: t0 + tau,
+                    into_step: tau,
                     what: format!("step size underflow (h = {hh} s)"),
                 });
             }
@@ -781,7 +783,7 @@ impl Tensioner {
             };
             if let Some(what) = self.check_physical(&x_acc) {
                 return Err(StepError::NonPhysical {
-                    t: t_now + h_acc,
+                    into_step: t_now + h_acc - t0,
                     what,
                 });
             }
