@@ -215,6 +215,10 @@ def short_error(e):
         if key in e:
             i = e.find("at t = ")
             when = e[i + 7:].split(" ")[0].rstrip(":") if i >= 0 else "?"
+            try:
+                when = f"{float(when):.6g}"  # the master's clock, without float noise
+            except ValueError:
+                pass
             return f"fails at t = {when} s ({key})"
     return e[:80]
 
