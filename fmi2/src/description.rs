@@ -547,7 +547,7 @@ impl ModelDescription {
             md.model_exchange = Some(ModelExchange { model_identifier: attr_req(me, "modelIdentifier")? });
         }
         if let Some(cs) = root.first("CoSimulation") {
-            let b = |k: &str| -> Result<bool, DescriptionError> { Ok(parse_opt::<bool>(cs, k, "CoSimulation")?.unwrap_or(false)) };
+            let b = |k: &str| -> Result<bool, DescriptionError> { Ok(parse_opt_bool(cs, k, "CoSimulation")?.unwrap_or(false)) };
             md.co_simulation = Some(CoSimulation {
                 model_identifier: attr_req(cs, "modelIdentifier")?,
                 needs_execution_tool: b("needsExecutionTool")?,
@@ -651,7 +651,7 @@ impl ModelDescription {
                 causality,
                 variability,
                 initial,
-                can_handle_multiple_set_per_time_instant: parse_opt(v, "canHandleMultipleSetPerTimeInstant", &ctx)?,
+                can_handle_multiple_set_per_time_instant: parse_opt_bool(v, "canHandleMultipleSetPerTimeInstant", &ctx)?,
                 kind: parse_kind(k, &name)?,
                 name,
             });
@@ -795,6 +795,16 @@ fn parse_opt<T: FromStr>(el: &Element, k: &str, ctx: &str) -> Result<Option<T>, 
     }
 }
 
+/// An xs:boolean: `true`, `false`, `1` or `0` (XML Schema Part 2, 3.2.2), whitespace collapsed.
+fn parse_opt_bool(el: &Element, k: &str, ctx: &str) -> Result<Option<bool>, DescriptionError> {
+    match el.get(k).map(str::trim) {
+        None => Ok(None),
+        Some("true" | "1") => Ok(Some(true)),
+        Some("false" | "0") => Ok(Some(false)),
+        Some(s) => Err(DescriptionError::Invalid(format!("{}: attribute {}=\"{}\" is not an xs:boolean (true, false, 1 or 0)", ctx, k, s))),
+    }
+}
+
 fn parse_req<T: FromStr>(el: &Element, k: &str, ctx: &str) -> Result<T, DescriptionError> {
     parse_opt(el, k, ctx)?.ok_or_else(|| DescriptionError::Invalid(format!("{}: the required attribute '{}' is missing", ctx, k)))
 }
@@ -808,14 +818,14 @@ fn parse_kind(k: &Element, var: &str) -> Result<VarKind, DescriptionError> {
             quantity: s("quantity"),
             unit: s("unit"),
             display_unit: s("displayUnit"),
-            relative_quantity: parse_opt(k, "relativeQuantity", &ctx)?,
+            relative_quantity: parse_opt_bool(k, "relativeQuantity", &ctx)?,
             min: parse_opt(k, "min", &ctx)?,
             max: parse_opt(k, "max", &ctx)?,
             nominal: parse_opt(k, "nominal", &ctx)?,
-            unbounded: parse_opt(k, "unbounded", &ctx)?,
+            unbounded: parse_opt_bool(k, "unbounded", &ctx)?,
             start: parse_opt(k, "start", &ctx)?,
             derivative: parse_opt(k, "derivative", &ctx)?,
-            reinit: parse_opt(k, "reinit", &ctx)?,
+            reinit: parse_opt_bool(k, "reinit", &ctx)?,
         }),
         "Integer" => VarKind::Integer(IntegerAttrs {
             declared_type: s("declaredType"),
@@ -826,12 +836,7 @@ fn parse_kind(k: &Element, var: &str) -> Result<VarKind, DescriptionError> {
         }),
         "Boolean" => VarKind::Boolean(BooleanAttrs {
             declared_type: s("declaredType"),
-            start: match k.get("start") {
-                None => None,
-                Some("true") | Some("1") => Some(true),
-                Some("false") | Some("0") => Some(false),
-                Some(o) => return invalid(format!("{}: Boolean start=\"{}\" is not true/false", ctx, o)),
-            },
+            start: parse_opt_bool(k, "start", &ctx)?,
         }),
         "String" => VarKind::String(StringAttrs { declared_type: s("declaredType"), start: s("start") }),
         "Enumeration" => VarKind::Enumeration(EnumerationAttrs {
@@ -1040,6 +1045,24 @@ pub fn is_c_identifier(s: &str) -> bool {
 
 #[cfg(test)]
 mod tests {
+    /// Issue "portable everywhere": the reader accepted only `true`/`false`, but XML Schema
+    /// booleans also allow `1`/`0` (and whitespace around them).
+    #[test]
+    fn xsd_booleans_one_and_zero_are_read() {
+        let xml = ModelDescription::co_simulation_fmu("m", "m", "", "1").to_xml();
+        let key = "canHandleVariableCommunicationStepSize=\"";
+        let i = xml.find(key).unwrap() + key.len();
+        let j = i + xml[i..].find('"').unwrap();
+        let with = |v: &str| format!("{}{v}{}", &xml[..i], &xml[j..]);
+        for (v, want) in [(" 1 ", true), ("0", false), ("true", true), ("false", false)] {
+            let back = ModelDescription::from_xml(&with(v)).unwrap();
+            assert_eq!(back.co_simulation.as_ref().unwrap().can_handle_variable_communication_step_size, want, "{v:?}");
+        }
+        let e = ModelDescription::from_xml(&with("yes")).unwrap_err().to_string();
+        assert!(e.contains("xs:boolean"), "{e}");
+    }
+
+
     use super::*;
 
     fn sample() -> ModelDescription {
