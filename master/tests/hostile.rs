@@ -522,3 +522,26 @@ fn iterated_scheme_with_bad_tolerance_is_refused_not_endless() {
     };
     assert!(cfg.validate().is_err());
 }
+
+/// Found by the corpus: `cosim info` parsed the first 64 MiB of a larger modelDescription.xml
+/// as if that were the whole file. A description over the limit is now an error.
+#[test]
+fn oversized_model_description_is_an_error_not_truncated() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("big.fmu");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
+    z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+    let md = fmi2::description::ModelDescription::co_simulation_fmu("m", "m", "", "1").to_xml();
+    let (head, tail) = md.split_at(md.rfind("</fmiModelDescription>").unwrap());
+    z.write_all(head.as_bytes()).unwrap();
+    let comment = format!("<!--{}-->", " ".repeat(1 << 20));
+    for _ in 0..65 {
+        z.write_all(comment.as_bytes()).unwrap();
+    }
+    z.write_all(tail.as_bytes()).unwrap();
+    z.finish().unwrap();
+    let (code, _, err) = cosim_in(dir.path(), &["info", "big.fmu"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("larger than"), "{err}");
+}

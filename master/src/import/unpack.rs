@@ -166,9 +166,13 @@ pub fn read_entry(archive: &Path, entry_name: &str, max_bytes: u64) -> Result<Op
     };
     let mut buf = Vec::new();
     (&mut entry)
-        .take(max_bytes)
+        .take(max_bytes + 1)
         .read_to_end(&mut buf)
         .map_err(|e| ImportError::CorruptArchive { path: archive.to_path_buf(), message: e.to_string() })?;
+    // more than the limit is an error, not a silently truncated file
+    if buf.len() as u64 > max_bytes {
+        return Err(ImportError::AbsurdArchive { path: archive.to_path_buf(), message: format!("'{entry_name}' is larger than {max_bytes} bytes") });
+    }
     Ok(Some(buf))
 }
 
