@@ -171,3 +171,55 @@ fn run_json_is_written_atomically() {
     std::fs::create_dir(&d).unwrap();
     assert!(cosim::output::write_json(&d, &serde_json::json!({})).is_err());
 }
+
+/// A full disk stops the run with a message (it used to carry on to the end writing nothing):
+/// the recorder writing to /dev/full (every write fails with ENOSPC) refuses the next rows.
+#[test]
+fn full_disk_stops_the_recording_with_a_message() {
+    if !Path::new("/dev/full").exists() {
+        eprintln!("no /dev/full: skipped");
+        return;
+    }
+    use cosim::algorithm::{StepInfo, VarType, Watch};
+    use cosim::output::{Column, Recorder};
+    let mut watch = Watch::new();
+    let columns = vec![Column { header: "a.x".into(), slave: 0, vr: 0, ty: VarType::Real }];
+    let mut rec = Recorder::create(Path::new("/dev/full"), columns, 1, false, 1_000_000, &mut watch).unwrap();
+    let mut refused = None;
+    for n in 0..200_000u64 {
+        if let Err(e) = rec.record(StepInfo { time: n as f64, step_index: n, iterations: 1 }, &observation_with_one_real()) {
+            refused = Some((n, e));
+            break;
+        }
+    }
+    let (n, e) = refused.expect("the recorder never noticed the full disk");
+    assert!(e.contains("disk full"), "{e}");
+    assert!(n < 100_000, "noticed only after {n} rows");
+}
+
+fn observation_with_one_real() -> cosim::algorithm::Observation {
+    cosim::algorithm::Observation::with_reals(vec![1.5])
+}
+
+/// The small things: `--order` with Jacobi was silently ignored; `cargo xtask demoo` printed the
+/// usage without saying the task is unknown; run.json's energies and columns had no units.
+#[test]
+fn order_with_jacobi_is_an_error_and_run_json_has_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let ssd = ssd(dir.path());
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["run", ssd.to_str().unwrap(), "--scheme", "jacobi", "--order", "osc1", "--stop", "0.01"]).output().unwrap();
+    assert!(!r.status.success() && String::from_utf8_lossy(&r.stderr).contains("--order sets the Gauss–Seidel order"));
+    let out = dir.path().join("o");
+    let r = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["run", ssd.to_str().unwrap(), "--stop", "0.01", "--quiet", "--output", out.to_str().unwrap()]).output().unwrap();
+    assert!(r.status.success());
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    let cols = rj["columns"].as_array().unwrap();
+    assert_eq!(cols[0]["name"], "time");
+    assert_eq!(cols[0]["unit"], "s");
+    assert!(cols.iter().any(|c| c["name"] == "osc1.x" && c["unit"] == "m"), "{cols:?}");
+    assert!(rj["units"]["power_bonds"].as_str().unwrap().contains('J'));
+    let xtask = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())).args(["xtask", "demoo"]).current_dir(workspace_root()).output();
+    if let Ok(x) = xtask {
+        assert!(String::from_utf8_lossy(&x.stderr).contains("unknown task 'demoo'"), "{}", String::from_utf8_lossy(&x.stderr));
+    }
+}

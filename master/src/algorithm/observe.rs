@@ -75,6 +75,12 @@ pub struct Observation {
 }
 
 impl Observation {
+    /// An observation holding only these reals (for tests of observers: the first watched
+    /// Real gets the first value, and so on).
+    pub fn with_reals(real: Vec<f64>) -> Observation {
+        Observation { real, ..Observation::default() }
+    }
+
     pub fn real(&self, h: Handle) -> f64 {
         self.real[h.idx]
     }
