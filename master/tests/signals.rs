@@ -38,7 +38,7 @@ fn signal(pid: u32, sig: &str) {
 /// its exit code and stderr.
 fn interrupted_run(dir: &Path, out: &Path, tmp: &Path, sigs: &[&str]) -> (Option<i32>, String, Duration) {
     let ssd = ssd(dir);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+    let child = Command::new(env!("CARGO_BIN_EXE_cosim"))
         .args(["run", ssd.to_str().unwrap(), "--quiet", "--every", "1000", "--output", out.to_str().unwrap()])
         .env("TMPDIR", tmp)
         .stdout(Stdio::null())
