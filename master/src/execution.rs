@@ -322,7 +322,8 @@ impl Execution {
             .collect();
         let mut finite = Vec::new();
         for c in columns.iter().filter(|c| c.ty == VarType::Real) {
-            finite.push((watch.add(crate::algorithm::VarRef { slave: c.slave, vr: c.vr }, VarType::Real), c.header.clone()));
+            // checked on the recorded points (the values a user will see)
+            finite.push((watch.add_sampled(crate::algorithm::VarRef { slave: c.slave, vr: c.vr }, VarType::Real), c.header.clone()));
         }
         let mut bounds = Vec::new();
         for b in &sys.file.settings.bounds {
@@ -478,7 +479,8 @@ impl Initialized {
             for b in bonds.iter_mut() {
                 b.accumulate(info, obs)?;
             }
-            if !nonfinite_seen {
+            let recorded_point = info.step_index % s.every == 0 || info.step_index == s.n_steps;
+            if !nonfinite_seen && recorded_point {
                 if let Some((h, name)) = finite.iter().find(|(h, _)| !obs.real(*h).is_finite()) {
                     nonfinite_seen = true;
                     let v = obs.real(*h);

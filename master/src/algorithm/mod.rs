@@ -857,7 +857,8 @@ fn run_inner(
     }
     let mut call_observer = |info: StepInfo, cx: &mut StepContext<'_, '_>, observer_time: &mut Duration| -> Result<(), RunError> {
         if !watch.is_empty() {
-            observe_plan.refresh(cx, &mut observation).map_err(|source| RunError::Slave { time: info.time, source })?;
+            let sampled = watch.is_sampled(info.step_index, n_steps);
+            observe_plan.refresh(cx, &mut observation, sampled).map_err(|source| RunError::Slave { time: info.time, source })?;
         }
         let o0 = cx.timed.timing.then(Instant::now);
         let r = match observer {

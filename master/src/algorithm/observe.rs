@@ -26,6 +26,10 @@ pub struct Watch {
     vars: Vec<(VarRef, VarType)>,
     handles: Vec<Handle>,
     counts: [usize; 4],
+    /// Per variable: needed on sampled steps only (see [`Watch::add_sampled`]).
+    sampled: Vec<bool>,
+    /// Sampled steps: every `every`-th, and the last.
+    every: u64,
 }
 
 fn type_index(ty: VarType) -> usize {
@@ -42,9 +46,32 @@ impl Watch {
         Self::default()
     }
 
-    /// Watches `var` of type `ty`; the same variable asked for twice gets the same handle.
+    /// Watches `var` of type `ty` at every communication point; the same variable asked for
+    /// twice gets the same handle.
     pub fn add(&mut self, var: VarRef, ty: VarType) -> Handle {
+        self.insert(var, ty, false)
+    }
+
+    /// Watches `var` on the sampled communication points only (every `every`-th and the last,
+    /// [`Watch::sample_every`]): a recorder that keeps every N-th row needs no read in between.
+    /// Asked for at every point by another observer, it is read at every point.
+    pub fn add_sampled(&mut self, var: VarRef, ty: VarType) -> Handle {
+        self.insert(var, ty, true)
+    }
+
+    /// The sampling period of [`Watch::add_sampled`] variables (default 1: every point).
+    pub fn sample_every(&mut self, every: u64) {
+        self.every = every.max(1);
+    }
+
+    /// Whether step `n` of `n_steps` is a sampled point.
+    pub fn is_sampled(&self, n: u64, n_steps: u64) -> bool {
+        self.every <= 1 || n % self.every == 0 || n == n_steps
+    }
+
+    fn insert(&mut self, var: VarRef, ty: VarType, sampled: bool) -> Handle {
         if let Some(k) = self.vars.iter().position(|(v, t)| *v == var && *t == ty) {
+            self.sampled[k] &= sampled;
             return self.handles[k];
         }
         let t = type_index(ty);
@@ -52,6 +79,7 @@ impl Watch {
         self.counts[t] += 1;
         self.vars.push((var, ty));
         self.handles.push(h);
+        self.sampled.push(sampled);
         h
     }
 
@@ -127,7 +155,9 @@ struct ReadGroup {
 pub(super) struct ObservePlan {
     /// (exchange output index, real index): copied from what the exchange read.
     from_exchange: Vec<(usize, usize)>,
+    /// Grouped reads at every point, and those of the sampled points only.
     reads: Vec<ReadGroup>,
+    reads_sampled: Vec<ReadGroup>,
     buf_f: Vec<f64>,
     buf_i: Vec<i32>,
     buf_b: Vec<bool>,
@@ -136,22 +166,23 @@ pub(super) struct ObservePlan {
 impl ObservePlan {
     pub(super) fn new(watch: &Watch, exchanged: &[VarRef]) -> (ObservePlan, Observation) {
         let mut plan = ObservePlan::default();
-        for ((var, ty), h) in watch.vars.iter().zip(&watch.handles) {
+        for (((var, ty), h), &sampled) in watch.vars.iter().zip(&watch.handles).zip(&watch.sampled) {
             if *ty == VarType::Real {
                 if let Some(k) = exchanged.iter().position(|e| e == var) {
                     plan.from_exchange.push((k, h.idx));
                     continue;
                 }
             }
-            match plan.reads.iter_mut().find(|g| g.slave == var.slave && g.ty == *ty) {
+            let reads = if sampled { &mut plan.reads_sampled } else { &mut plan.reads };
+            match reads.iter_mut().find(|g| g.slave == var.slave && g.ty == *ty) {
                 Some(g) => {
                     g.vrs.push(var.vr);
                     g.idx.push(h.idx);
                 }
-                None => plan.reads.push(ReadGroup { slave: var.slave, ty: *ty, vrs: vec![var.vr], idx: vec![h.idx] }),
+                None => reads.push(ReadGroup { slave: var.slave, ty: *ty, vrs: vec![var.vr], idx: vec![h.idx] }),
             }
         }
-        let max = plan.reads.iter().map(|g| g.vrs.len()).max().unwrap_or(0);
+        let max = plan.reads.iter().chain(&plan.reads_sampled).map(|g| g.vrs.len()).max().unwrap_or(0);
         plan.buf_f = vec![0.0; max];
         plan.buf_i = vec![0; max];
         plan.buf_b = vec![false; max];
@@ -164,12 +195,15 @@ impl ObservePlan {
         (plan, obs)
     }
 
-    /// Fills `obs` at the current communication point.
-    pub(super) fn refresh(&mut self, cx: &mut StepContext<'_, '_>, obs: &mut Observation) -> Result<(), SlaveError> {
+    /// Fills `obs` at the current communication point (the sampled-only variables too when
+    /// `sampled`).
+    pub(super) fn refresh(&mut self, cx: &mut StepContext<'_, '_>, obs: &mut Observation, sampled: bool) -> Result<(), SlaveError> {
         for &(k, i) in &self.from_exchange {
             obs.real[i] = cx.y[k];
         }
-        for g in &self.reads {
+        let groups = if sampled { self.reads.len() + self.reads_sampled.len() } else { self.reads.len() };
+        for gi in 0..groups {
+            let g = if gi < self.reads.len() { &self.reads[gi] } else { &self.reads_sampled[gi - self.reads.len()] };
             let n = g.vrs.len();
             match g.ty {
                 VarType::Real => {

@@ -188,7 +188,9 @@ impl Recorder {
             header.push(Cell::S("cosim.iterations".into()));
         }
         tx.send(Msg::Rows(vec![header])).map_err(|_| std::io::Error::other("the results writer stopped"))?;
-        let handles = columns.iter().map(|c| watch.add(VarRef { slave: c.slave, vr: c.vr }, c.ty)).collect();
+        // read on the recorded points only
+        watch.sample_every(every);
+        let handles = columns.iter().map(|c| watch.add_sampled(VarRef { slave: c.slave, vr: c.vr }, c.ty)).collect();
         Ok(Recorder {
             tx: Some(tx),
             writer: Some(writer),
