@@ -143,3 +143,40 @@ fn iterated_observation_adds_no_read_of_an_exchanged_output() {
         }
     }
 }
+
+/// A decimated recorder's variables (Watch::add_sampled) are read on the recorded points only:
+/// with sampling every 2nd of 5 steps, the reads of osc1.x happen after steps 0, 2, 4 and 5.
+#[test]
+fn sampled_variables_are_read_on_recorded_points_only() {
+    let log = Arc::new(Mutex::new(Vec::new()));
+    let slaves: Vec<Box<dyn Slave>> = (0..2)
+        .map(|i| Box::new(Logged { inner: InProc::new(&format!("osc{}", i + 1), false), index: i, log: log.clone() }) as Box<dyn Slave>)
+        .collect();
+    let mut c = Coupling { slaves, links: system_links(), parameter_links: vec![] };
+    c.initialize(0.0, Some(0.05), &system_values()).unwrap();
+    let mut watch = Watch::new();
+    watch.sample_every(2);
+    let x = watch.add_sampled(VarRef { slave: 0, vr: vr::X }, VarType::Real);
+    log.lock().unwrap().clear();
+    let cfg = RunConfig { scheme: Scheme::Jacobi, extrapolation: 0, start: 0.0, stop: 0.05, step: 0.01 };
+    let l2 = log.clone();
+    let mut seen = Vec::new();
+    let (_, r) = c.run_observed(&cfg, &watch, &mut |info, obs| {
+        seen.push((info.step_index, obs.real(x)));
+        l2.lock().unwrap().push(Call::Observer);
+        Ok(())
+    });
+    r.unwrap();
+    let calls = log.lock().unwrap().clone();
+    let marks: Vec<usize> = calls.iter().enumerate().filter(|(_, c)| **c == Call::Observer).map(|(i, _)| i).collect();
+    let mut read_at = Vec::new();
+    let mut from = 0;
+    for (n, &m) in marks.iter().enumerate() {
+        if calls[from..m].iter().any(|c| matches!(c, Call::Get { slave: 0, vrs } if vrs.contains(&vr::X))) {
+            read_at.push(n as u64);
+        }
+        from = m + 1;
+    }
+    assert_eq!(read_at, vec![0, 2, 4, 5]);
+    assert_eq!(seen.len(), 6);
+}
