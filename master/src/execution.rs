@@ -275,12 +275,15 @@ impl Execution {
         };
         // recorded columns
         let mut columns = Vec::new();
+        let mut column_units: Vec<(String, String)> = Vec::new();
         for (i, f) in sys.fmus.iter().enumerate() {
             for v in &f.description.model_variables {
                 let header = format!("{}.{}", names[i], v.name);
                 let default = matches!(v.causality, Causality::Output | Causality::Input);
                 let chosen = if options.vars.is_empty() { default } else { v.causality != Causality::Independent && output::selected(&options.vars, &header) };
                 if chosen {
+                    let unit = v.unit().map(str::to_string).or_else(|| declared_type_unit(&f.description, v)).unwrap_or_default();
+                    column_units.push((header.clone(), unit));
                     columns.push(Column { header, slave: i, vr: v.value_reference, ty: var_type(v) });
                 }
             }
@@ -313,13 +316,6 @@ impl Execution {
             };
             bonds.push(BondAccumulator::new(&b.name, [r(&b.force_output)?, r(&b.force_input)?, r(&b.velocity_output)?, r(&b.velocity_input)?], &mut watch));
         }
-        let column_units: Vec<(String, String)> = columns
-            .iter()
-            .map(|c| {
-                let unit = sys.resolve(&c.header).and_then(|v| v.var.unit().map(str::to_string).or_else(|| declared_type_unit(&sys, &v))).unwrap_or_default();
-                (c.header.clone(), unit)
-            })
-            .collect();
         let mut finite = Vec::new();
         for c in columns.iter().filter(|c| c.ty == VarType::Real) {
             // checked on the recorded points (the values a user will see)
@@ -479,8 +475,7 @@ impl Initialized {
             for b in bonds.iter_mut() {
                 b.accumulate(info, obs)?;
             }
-            let recorded_point = info.step_index % s.every == 0 || info.step_index == s.n_steps;
-            if !nonfinite_seen && recorded_point {
+            if !nonfinite_seen && crate::algorithm::is_recorded_point(info.step_index, s.every, s.n_steps) {
                 if let Some((h, name)) = finite.iter().find(|(h, _)| !obs.real(*h).is_finite()) {
                     nonfinite_seen = true;
                     let v = obs.real(*h);
@@ -669,10 +664,10 @@ fn publish(staging: &Path, out_dir: &Path, complete: bool) -> std::io::Result<(P
 }
 
 /// The unit of a Real variable declared through its type definition (`declaredType`), if any.
-fn declared_type_unit(sys: &LoadedSystem, v: &ResolvedVar) -> Option<String> {
-    let fmi2::description::VarKind::Real(a) = &v.var.kind else { return None };
+fn declared_type_unit(md: &fmi2::description::ModelDescription, v: &fmi2::description::ScalarVariable) -> Option<String> {
+    let fmi2::description::VarKind::Real(a) = &v.kind else { return None };
     let name = a.declared_type.as_deref()?;
-    let t = sys.fmus[v.slave].description.type_definitions.iter().find(|t| t.name == name)?;
+    let t = md.type_definitions.iter().find(|t| t.name == name)?;
     match &t.kind {
         fmi2::description::VarKind::Real(r) => r.unit.clone(),
         _ => None,

@@ -25,7 +25,7 @@ pub use accel::{Aitken, IqnIls};
 pub use gauss_seidel::GaussSeidel;
 pub use iterated::Iterated;
 pub use jacobi::Jacobi;
-pub use observe::{Handle, Observation, Watch};
+pub use observe::{is_recorded_point, Handle, Observation, Watch};
 
 use serde::Serialize;
 use std::time::{Duration, Instant};

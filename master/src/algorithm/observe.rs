@@ -7,6 +7,12 @@
 use super::{StepContext, VarRef};
 use crate::slave::{SlaveError, Value, VarType};
 
+/// The decimation rule of a run, in one place: with `every` = N the recorded points are every N-th
+/// communication point and the last one (`n_steps`).
+pub fn is_recorded_point(n: u64, every: u64, n_steps: u64) -> bool {
+    every <= 1 || n % every == 0 || n == n_steps
+}
+
 /// A watched variable's place in the [`Observation`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Handle {
@@ -66,7 +72,7 @@ impl Watch {
 
     /// Whether step `n` of `n_steps` is a sampled point.
     pub fn is_sampled(&self, n: u64, n_steps: u64) -> bool {
-        self.every <= 1 || n % self.every == 0 || n == n_steps
+        is_recorded_point(n, self.every, n_steps)
     }
 
     fn insert(&mut self, var: VarRef, ty: VarType, sampled: bool) -> Handle {

@@ -219,7 +219,7 @@ impl Recorder {
         if self.failed.load(std::sync::atomic::Ordering::Acquire) {
             return Err("writing the results failed (is the disk full?); the rows written before were kept".into());
         }
-        if info.step_index % self.every != 0 && info.step_index != self.n_steps {
+        if !crate::algorithm::is_recorded_point(info.step_index, self.every, self.n_steps) {
             return Ok(());
         }
         if self.last_written == Some(info.step_index) {

@@ -618,16 +618,19 @@ impl LoadedSystem {
         isolate.check_names(&names).map_err(|m| SystemError::Check { file: file.path.clone(), message: m })?;
         let mut fmus: Vec<std::sync::Arc<Fmu>> = Vec::new();
         let mut budget = file.budget;
-        let mut seen: Vec<(PathBuf, std::sync::Arc<Fmu>)> = Vec::new();
-        for c in &file.components {
-            let key = c.path.canonicalize().unwrap_or_else(|_| c.path.clone());
+        let mut seen: Vec<(&PathBuf, std::sync::Arc<Fmu>)> = Vec::new();
+        // one canonical path per component, computed once: components with the same file share
+        // one unpacked copy
+        let keys: Vec<PathBuf> = file.components.iter().map(|c| c.path.canonicalize().unwrap_or_else(|_| c.path.clone())).collect();
+        for (c, key) in file.components.iter().zip(&keys) {
             if let Some((_, f)) = seen.iter().find(|(k, _)| *k == key) {
                 fmus.push(f.clone());
                 continue;
             }
             let mut fmu = Fmu::unpack_as(&c.path, &c.shown, &mut budget)?;
-            let in_process = |d: &ComponentDef| !isolate.covers(&d.name) && d.path.canonicalize().unwrap_or_else(|_| d.path.clone()) == key;
-            if instantiate && file.components.iter().any(in_process) {
+            // the binary is loaded here only if some component of this file runs in process
+            let in_process = file.components.iter().zip(&keys).any(|(d, k)| k == key && !isolate.covers(&d.name));
+            if instantiate && in_process {
                 fmu.load_binary()?;
             }
             let fmu = std::sync::Arc::new(fmu);
