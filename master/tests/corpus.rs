@@ -78,19 +78,7 @@ struct Corpus {
     have_fifo: bool,
 }
 
-/// A small deterministic generator (xorshift64*) for "random" bytes.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn bytes(&mut self, n: usize) -> Vec<u8> {
-        (0..n).map(|_| (self.next() >> 56) as u8).collect()
-    }
-}
+include!("../../tests/support/xorshift.rs");
 
 enum Entry {
     File(String, Vec<u8>),

@@ -29,20 +29,9 @@ fn foreign_library(dir: &Path, marker: &Path) -> Option<PathBuf> {
     ok.then_some(lib)
 }
 
+/// The one-oscillator system of tests/common, stepped at 10 ms over 0.1 s.
 fn two_instance_ssd(name: &str, fmu: &str) -> String {
-    format!(
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription version="1.0" name="{name}"
-    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon">
-<ssd:System name="sys"><ssd:Elements>
-<ssd:Component name="osc1" source="{fmu}" type="application/x-fmu-sharedlibrary"/>
-</ssd:Elements></ssd:System>
-<ssd:DefaultExperiment startTime="0" stopTime="0.1"/>
-<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master"><cosim:Master xmlns:cosim="urn:org.riser-cosim:master" step="0.01"/></ssc:Annotation></ssd:Annotations>
-</ssd:SystemStructureDescription>
-"#
-    )
+    one_oscillator_ssd(name, fmu, 0.1, 0.01, "")
 }
 
 /// Finding 1: a modelIdentifier that is an absolute path made `cosim` dlopen a library from

@@ -170,16 +170,22 @@ const TERMINATES: u32 = 7;
 /// The oscillator FMU whose binary is the shim in `mode` (0: well-behaved forwarding). None
 /// when no C compiler is available.
 fn shim_fmu(dir: &Path, mode: u32) -> Option<PathBuf> {
-    let src = dir.join(format!("shim{mode}.c"));
-    std::fs::write(&src, SHIM).unwrap();
-    let lib = dir.join(format!("shim{mode}.so"));
     let real = oscillator_library();
+    build_shim(dir, &format!("shim{mode}"), mode, &[format!("-DREAL_LIB=\"{}\"", real.display())], &[])
+}
+
+/// Compiles the shim in `mode` with the extra `defines` and packages it as `<name>.fmu` with
+/// the oscillator's description and the `extra` archive entries. None without a C compiler.
+fn build_shim(dir: &Path, name: &str, mode: u32, defines: &[String], extra: &[(String, Vec<u8>)]) -> Option<PathBuf> {
+    let src = dir.join(format!("{name}.c"));
+    std::fs::write(&src, SHIM).unwrap();
+    let lib = dir.join(format!("{name}.so"));
     let ok = Command::new("cc")
         .args(["-shared", "-fPIC", "-O1", "-o"])
         .arg(&lib)
         .arg(&src)
         .arg(format!("-DMODE={mode}"))
-        .arg(format!("-DREAL_LIB=\"{}\"", real.display()))
+        .args(defines)
         .arg("-ldl")
         .status()
         .map(|s| s.success())
@@ -188,64 +194,17 @@ fn shim_fmu(dir: &Path, mode: u32) -> Option<PathBuf> {
         return None;
     }
     let md = oscillator::fmu::OscillatorFmu::model_description().to_xml();
-    let out = dir.join(format!("shim{mode}.fmu"));
-    fmi2::package::write_fmu(&out, &md, &lib, "oscillator", "<html><body>shim</body></html>", &[]).unwrap();
+    let out = dir.join(format!("{name}.fmu"));
+    fmi2::package::write_fmu(&out, &md, &lib, "oscillator", &format!("<html><body>{name}</body></html>"), extra).unwrap();
     Some(out)
 }
 
-fn param(name: &str, ty: &str, value: &str) -> String {
-    format!(r#"<ssv:Parameter name="{name}"><ssv:{ty} value="{value}"/></ssv:Parameter>"#)
-}
-
-/// The two-oscillator system (tests/common: osc1.v → osc2.port.velocity, osc2.port.force →
-/// osc1.force) over `fmu`, with the given scheme.
+/// The two-oscillator system of tests/common with the given scheme and extrapolation order.
 fn two_oscillators(fmu: &str, scheme: &str, extrapolation: u32) -> String {
-    let comp = |name: &str, params: Vec<String>| {
-        format!(
-            r#"<ssd:Component name="{name}" source="{fmu}" type="application/x-fmu-sharedlibrary">
-  <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
-    <ssv:ParameterSet version="1.0" name="{name}-p"><ssv:Parameters>{}</ssv:Parameters></ssv:ParameterSet>
-  </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
-</ssd:Component>"#,
-            params.join("")
-        )
-    };
-    let p1 = vec![param("mass", "Real", &M1.to_string()), param("stiffness", "Real", &K1.to_string()), param("x0", "Real", &X10.to_string())];
-    let p2 = vec![
-        param("mode", "Integer", "1"),
-        param("mass", "Real", &M2.to_string()),
-        param("stiffness", "Real", &K2.to_string()),
-        param("coupling_stiffness", "Real", &KC.to_string()),
-        param("x0", "Real", &X20.to_string()),
-        param("e0", "Real", &(X10 - X20).to_string()),
-    ];
-    format!(
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription version="1.0" name="two-oscillators"
-    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
-    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
-<ssd:System name="sys">
-<ssd:Elements>
-{}
-{}
-</ssd:Elements>
-<ssd:Connections>
-<ssd:Connection startElement="osc1" startConnector="v" endElement="osc2" endConnector="port.velocity"/>
-<ssd:Connection startElement="osc2" startConnector="port.force" endElement="osc1" endConnector="force"/>
-</ssd:Connections>
-</ssd:System>
-<ssd:DefaultExperiment startTime="0" stopTime="2"/>
-<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master">
-  <cosim:Master xmlns:cosim="urn:org.riser-cosim:master" scheme="{scheme}" extrapolation="{extrapolation}" step="0.01">
-    <cosim:PowerBond name="spring" forceOutput="osc2.port.force" forceInput="osc1.force" velocityOutput="osc1.v" velocityInput="osc2.port.velocity"/>
-  </cosim:Master>
-</ssc:Annotation></ssd:Annotations>
-</ssd:SystemStructureDescription>
-"#,
-        comp("osc1", p1),
-        comp("osc2", p2)
-    )
+    let s = two_oscillator_ssd(fmu, &[], &[]);
+    let from = r#"scheme="gauss-seidel" order="osc1 osc2" extrapolation="0""#;
+    assert!(s.contains(from));
+    s.replace(from, &format!(r#"scheme="{scheme}" extrapolation="{extrapolation}""#))
 }
 
 struct Run {
@@ -441,29 +400,9 @@ fn host_dies_with_the_master() {
 /// host reads nothing outside the unpack folder); at fmi2Instantiate it writes `escape` and
 /// opens a UDP socket, and aborts if the socket opened.
 fn escaping_fmu(dir: &Path, escape: &Path) -> Option<PathBuf> {
-    let src = dir.join("escape.c");
-    std::fs::write(&src, SHIM).unwrap();
-    let lib = dir.join("escape.so");
-    let ok = Command::new("cc")
-        .args(["-shared", "-fPIC", "-O1", "-o"])
-        .arg(&lib)
-        .arg(&src)
-        .arg(format!("-DMODE={ESCAPE}"))
-        .arg("-DREAL_LIB_BESIDE")
-        .arg(format!("-DESCAPE_PATH=\"{}\"", escape.display()))
-        .arg("-ldl")
-        .status()
-        .map(|s| s.success())
-        .unwrap_or(false);
-    if !ok {
-        return None;
-    }
-    let md = oscillator::fmu::OscillatorFmu::model_description().to_xml();
-    let out = dir.join("escape.fmu");
     let real = std::fs::read(oscillator_library()).unwrap();
     let extra = vec![(format!("binaries/{}/real_oscillator.so", fmi2::package::platform_folder()), real)];
-    fmi2::package::write_fmu(&out, &md, &lib, "oscillator", "<html><body>escape</body></html>", &extra).unwrap();
-    Some(out)
+    build_shim(dir, "escape", ESCAPE, &["-DREAL_LIB_BESIDE".to_string(), format!("-DESCAPE_PATH=\"{}\"", escape.display())], &extra)
 }
 
 /// The sandbox (issue: hostile input, deliverable 4): an FMU that tries to write into the

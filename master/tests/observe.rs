@@ -57,13 +57,19 @@ impl Slave for Logged {
 /// parameters), and its integer.
 const REALS: [u32; 12] = [vr::MASS, vr::STIFFNESS, vr::X0, vr::FORCE, vr::PORT_VELOCITY, vr::X, vr::V, vr::A, vr::PORT_FORCE, vr::ENERGY, vr::X_START, vr::E0];
 
-fn run_logged(scheme: Scheme) -> (Vec<Call>, usize) {
+/// The two-oscillator system over [0, 0.05] s, initialized, with every call logged.
+fn logged_coupling() -> (Coupling, Arc<Mutex<Vec<Call>>>) {
     let log = Arc::new(Mutex::new(Vec::new()));
     let slaves: Vec<Box<dyn Slave>> = (0..2)
         .map(|i| Box::new(Logged { inner: InProc::new(&format!("osc{}", i + 1), false), index: i, log: log.clone() }) as Box<dyn Slave>)
         .collect();
     let mut c = Coupling { slaves, links: system_links(), parameter_links: vec![] };
     c.initialize(0.0, Some(0.05), &system_values()).unwrap();
+    (c, log)
+}
+
+fn run_logged(scheme: Scheme) -> (Vec<Call>, usize) {
+    let (mut c, log) = logged_coupling();
     let mut watch = Watch::new();
     let mut handles = Vec::new();
     for s in 0..2 {
@@ -148,12 +154,7 @@ fn iterated_observation_adds_no_read_of_an_exchanged_output() {
 /// with sampling every 2nd of 5 steps, the reads of osc1.x happen after steps 0, 2, 4 and 5.
 #[test]
 fn sampled_variables_are_read_on_recorded_points_only() {
-    let log = Arc::new(Mutex::new(Vec::new()));
-    let slaves: Vec<Box<dyn Slave>> = (0..2)
-        .map(|i| Box::new(Logged { inner: InProc::new(&format!("osc{}", i + 1), false), index: i, log: log.clone() }) as Box<dyn Slave>)
-        .collect();
-    let mut c = Coupling { slaves, links: system_links(), parameter_links: vec![] };
-    c.initialize(0.0, Some(0.05), &system_values()).unwrap();
+    let (mut c, log) = logged_coupling();
     let mut watch = Watch::new();
     watch.sample_every(2);
     let x = watch.add_sampled(VarRef { slave: 0, vr: vr::X }, VarType::Real);

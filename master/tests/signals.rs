@@ -12,21 +12,7 @@ use std::time::{Duration, Instant};
 fn ssd(dir: &Path) -> std::path::PathBuf {
     oscillator_fmu(dir, "oscillator.fmu", |s| s);
     let p = dir.join("long.ssd");
-    std::fs::write(
-        &p,
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription version="1.0" name="long"
-    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon">
-<ssd:System name="sys"><ssd:Elements>
-<ssd:Component name="osc1" source="oscillator.fmu" type="application/x-fmu-sharedlibrary"/>
-</ssd:Elements></ssd:System>
-<ssd:DefaultExperiment startTime="0" stopTime="100000"/>
-<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master"><cosim:Master xmlns:cosim="urn:org.riser-cosim:master" step="0.0001"/></ssc:Annotation></ssd:Annotations>
-</ssd:SystemStructureDescription>
-"#,
-    )
-    .unwrap();
+    std::fs::write(&p, one_oscillator_ssd("long", "oscillator.fmu", 100000.0, 0.0001, "")).unwrap();
     p
 }
 

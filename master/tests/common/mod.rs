@@ -218,3 +218,89 @@ pub fn oscillator_library() -> PathBuf {
         })
         .clone()
 }
+
+// System files of the tests
+
+/// The head of the test system files.
+pub const SSD_HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="two-oscillators"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
+"#;
+
+pub fn param(name: &str, ty: &str, value: &str) -> String {
+    format!(r#"<ssv:Parameter name="{name}"><ssv:{ty} value="{value}"/></ssv:Parameter>"#)
+}
+
+pub fn component(name: &str, source: &str, params: &[String]) -> String {
+    format!(
+        r#"<ssd:Component name="{name}" source="{source}" type="application/x-fmu-sharedlibrary">
+  <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+    <ssv:ParameterSet version="1.0" name="{name}-parameters"><ssv:Parameters>{}</ssv:Parameters></ssv:ParameterSet>
+  </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+</ssd:Component>
+"#,
+        params.join("")
+    )
+}
+
+pub fn connection(a: &str, b: &str) -> String {
+    let (ae, ac) = a.split_once('.').unwrap();
+    let (be, bc) = b.split_once('.').unwrap();
+    format!(r#"<ssd:Connection startElement="{ae}" startConnector="{ac}" endElement="{be}" endConnector="{bc}"/>"#)
+}
+
+/// The two-oscillator system of tests/common as an SSD (connections, parameters, master
+/// annotation with a power bond), with `extra_connections` appended.
+pub fn two_oscillator_ssd(fmu: &str, extra_connections: &[String], extra_params1: &[String]) -> String {
+    let mut p1 = vec![param("mass", "Real", &M1.to_string()), param("stiffness", "Real", &K1.to_string()), param("x0", "Real", &X10.to_string())];
+    p1.extend_from_slice(extra_params1);
+    let p2 = vec![
+        param("mode", "Integer", "1"),
+        param("mass", "Real", &M2.to_string()),
+        param("stiffness", "Real", &K2.to_string()),
+        param("coupling_stiffness", "Real", &KC.to_string()),
+        param("x0", "Real", &X20.to_string()),
+        param("e0", "Real", &(X10 - X20).to_string()),
+    ];
+    let mut cons = vec![connection("osc1.v", "osc2.port.velocity"), connection("osc2.port.force", "osc1.force")];
+    cons.extend_from_slice(extra_connections);
+    format!(
+        r#"{SSD_HEAD}<ssd:System name="sys">
+<ssd:Elements>
+{}{}</ssd:Elements>
+<ssd:Connections>{}</ssd:Connections>
+</ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="2"/>
+<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master">
+  <cosim:Master xmlns:cosim="urn:org.riser-cosim:master" scheme="gauss-seidel" order="osc1 osc2" extrapolation="0" step="0.01">
+    <cosim:PowerBond name="spring" forceOutput="osc2.port.force" forceInput="osc1.force" velocityOutput="osc1.v" velocityInput="osc2.port.velocity"/>
+    <cosim:ConsistencyCheck a="osc1.x_start" b="osc1.x0" relativeTolerance="0.005" fix="set osc1.x0"/>
+  </cosim:Master>
+</ssc:Annotation></ssd:Annotations>
+</ssd:SystemStructureDescription>
+"#,
+        component("osc1", fmu, &p1),
+        component("osc2", fmu, &p2),
+        cons.join("\n")
+    )
+}
+
+/// One oscillator instance `osc1` of `fmu` over [0, `stop`], with the master annotation's `step` and
+/// extra `master` children (open inputs, bounds, …): the system of the CLI-level tests.
+pub fn one_oscillator_ssd(name: &str, fmu: &str, stop: f64, step: f64, master: &str) -> String {
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="{name}"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon">
+<ssd:System name="sys"><ssd:Elements>
+<ssd:Component name="osc1" source="{fmu}" type="application/x-fmu-sharedlibrary"/>
+</ssd:Elements></ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="{stop}"/>
+<ssd:Annotations><ssc:Annotation type="org.riser-cosim.master"><cosim:Master xmlns:cosim="urn:org.riser-cosim:master" step="{step}">{master}</cosim:Master></ssc:Annotation></ssd:Annotations>
+</ssd:SystemStructureDescription>
+"#
+    )
+}
