@@ -2135,3 +2135,46 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod bending_bound_tests {
+    use super::*;
+
+    /// The bending part of the automatic internal step against the closed form. For a locally
+    /// uniform line the rotational node springs give K = (kb/l²)·DᵀD with D the second-difference
+    /// stencil (1, −2, 1); the largest eigenvalue of DᵀD on N interior nodes is
+    /// 16·sin⁴(Nπ/(2(N+1))) → 16, and Gershgorin's row sum of an interior row, which the bound
+    /// uses, is kb/l²·(1 + 2 + 1)·4 = 16·kb/l² as well: the bound is safe and, in the interior,
+    /// tight. So at 1000 segments, where bending governs, the automatic step equals
+    /// SAFETY·2/ω with ω² = 16·kb/(l²·m) at the lightest interior node.
+    #[test]
+    fn bending_step_bound_matches_the_closed_form_of_a_uniform_line() {
+        let mut p = Params::default();
+        p.n_segments = 1000;
+        let m = RiserPlatform::new(p, 0.0).unwrap();
+        let line = &m.line;
+        let n = line.n;
+        let nn = (n - 1) as f64; // interior nodes
+        let eig_ratio = (nn * std::f64::consts::PI / (2.0 * (nn + 1.0))).sin().powi(4); // λ_max/16
+        assert!(1.0 - eig_ratio < 1e-5, "{eig_ratio}");
+        let mut dt_interior = f64::INFINITY;
+        for i in 3..n - 2 {
+            // the unstretched lengths differ by the static stretch along the line (< 1e-5)
+            let uniform = (i - 1..=i + 1).all(|j| (line.l0[j] - line.l0[i]).abs() <= 1e-4 * line.l0[i] && (line.kb[j] - line.kb[i]).abs() <= 1e-4 * line.kb[i]);
+            if !uniform {
+                continue;
+            }
+            let w2 = 16.0 * line.kb[i] / (line.l0[i] * line.l0[i]) / (line.m_s[i] + line.m_a[i]);
+            dt_interior = dt_interior.min(SAFETY * 2.0 / w2.sqrt());
+        }
+        assert!(dt_interior.is_finite(), "no locally uniform interior node: l0 {:?}, kb {:?}", &line.l0[n / 2 - 1..n / 2 + 2], &line.kb[n / 2 - 1..n / 2 + 2]);
+        let dt = m.dt_internal();
+        eprintln!("automatic step {dt:e} s, interior closed form {dt_interior:e} s");
+        // never above the interior closed form (to round-off), and equal to it unless an end row
+        // governs (then within the flex-joint/guide stiffening, measured below 1 %)
+        // 1e-3: the local non-uniformity allowed above changes ω² by at most about 4·1e-4, so the
+        // step by 2·1e-4; the interior governs at 1000 segments (measured: 5e-8 apart), so the
+        // step equals the closed form to that tolerance, from both sides
+        assert!((dt / dt_interior - 1.0).abs() < 1e-3, "automatic {dt} s against the closed form {dt_interior} s");
+    }
+}
