@@ -42,12 +42,6 @@ fn budget_in_place() -> bool {
 }
 
 /// What the driver needs to know about this FMU.
-/// `COSIM_FUZZ_SCALE=N` multiplies the fixed budget (calls or cases) for a longer campaign
-/// run by hand; CI runs the default of 1.
-fn fuzz_scale() -> u32 {
-    std::env::var("COSIM_FUZZ_SCALE").ok().and_then(|s| s.parse().ok()).filter(|&n| n >= 1).unwrap_or(1)
-}
-
 fn spec() -> Spec {
     assert!(
         budget_in_place(),

@@ -18,12 +18,6 @@ use dat_tensioner::fmu::fmi2_exports::*;
 use dat_tensioner::fmu::TensionerFmu as M;
 
 /// What the driver needs to know about this FMU.
-/// `COSIM_FUZZ_SCALE=N` multiplies the fixed budget (calls or cases) for a longer campaign
-/// run by hand; CI runs the default of 1.
-fn fuzz_scale() -> u32 {
-    std::env::var("COSIM_FUZZ_SCALE").ok().and_then(|s| s.parse().ok()).filter(|&n| n >= 1).unwrap_or(1)
-}
-
 fn spec() -> Spec {
     Spec {
         name: "dat_tensioner",

@@ -15,11 +15,7 @@ use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
 use std::path::{Path, PathBuf};
 
 
-/// `COSIM_FUZZ_SCALE=N` multiplies the fixed budget (calls or cases) for a longer campaign
-/// run by hand; CI runs the default of 1.
-fn fuzz_scale() -> u32 {
-    std::env::var("COSIM_FUZZ_SCALE").ok().and_then(|s| s.parse().ok()).filter(|&n| n >= 1).unwrap_or(1)
-}
+include!("../../tests/support/fuzz_scale.rs");
 
 fn config(cases: u32, seed: u64) -> Config {
     Config {

@@ -33,6 +33,7 @@ struct Spec {
 }
 
 include!("xorshift.rs");
+include!("fuzz_scale.rs");
 
 #[derive(Clone, Copy)]
 struct Var {
