@@ -838,7 +838,7 @@ fn publish(staging: &Path, out_dir: &Path, complete: bool) -> std::io::Result<(P
 }
 
 /// The unit of a Real variable declared through its type definition (`declaredType`), if any.
-fn declared_type_unit(md: &fmi2::description::ModelDescription, v: &fmi2::description::ScalarVariable) -> Option<String> {
+pub(crate) fn declared_type_unit(md: &fmi2::description::ModelDescription, v: &fmi2::description::ScalarVariable) -> Option<String> {
     let fmi2::description::VarKind::Real(a) = &v.kind else { return None };
     let name = a.declared_type.as_deref()?;
     let t = md.type_definitions.iter().find(|t| t.name == name)?;

@@ -250,11 +250,17 @@ fn the_summary_is_the_cases_run_json_and_independent_of_the_workers() {
         // the operability table over x0 × scheme: passes exactly where x0 ≤ 1
         let op = std::fs::read_to_string(out.join("operability.csv")).unwrap();
         let lines: Vec<&str> = op.lines().collect();
-        assert_eq!(lines[0], "osc1.x0,scheme,cases,completed,passed,fraction passing");
+        assert_eq!(lines[0], "osc1.x0,scheme,completed,passed,fraction passing,not ok,worst margin (fraction of scale),governing criterion,governing margin,governing unit");
         assert_eq!(lines.len(), 7);
         for l in &lines[1..] {
-            let x0: f64 = l.split(',').next().unwrap().parse().unwrap();
-            assert!(l.ends_with(if x0 <= 1.0 { ",1,1,1,1" } else { ",1,1,0,0" }), "{l}");
+            let f: Vec<&str> = l.split(',').collect();
+            let x0: f64 = f[0].parse().unwrap();
+            assert_eq!(f[2..6], if x0 <= 1.0 { ["1", "1", "1", "0"] } else { ["1", "0", "0", "0"] }, "{l}");
+            // amplitude (margin 1 − x0, scale |limit| = 1) governs: "late" (min x ≥ −10 on
+            // [1.5, 2] s, where x = x0 cos(π t) ≥ 0) has the margin 10 + min x ≥ 10, scale 10
+            assert_eq!(f[6].parse::<f64>().unwrap(), 1.0 - x0, "{l}");
+            assert_eq!(f[7], "amplitude");
+            assert_eq!(f[8].parse::<f64>().unwrap(), 1.0 - x0);
         }
         // each worker unpacked each FMU at most once and reused it for its other cases
         let sj = sweep_json(&out);
@@ -334,7 +340,7 @@ fn an_interrupted_sweep_resumes_without_rerunning_or_duplicating_cases() {
     }
 }
 
-/// `--keep results` keeps each case's results.csv.
+/// `--keep results` keeps each case's time series, in Parquet.
 #[test]
 fn keep_results_keeps_the_time_series() {
     let dir = tempfile::tempdir().unwrap();
@@ -344,10 +350,76 @@ fn keep_results_keeps_the_time_series() {
     let (code, _, err) = cosim(&["sweep", f.to_str().unwrap(), "--output", out.to_str().unwrap(), "--keep", "results", "--quiet"]);
     assert_eq!(code, Some(0), "{err}");
     for id in ["0001", "0002"] {
-        let csv = std::fs::read_to_string(out.join("cases").join(id).join("results.csv")).unwrap();
-        // a header and the 101 communication points of [0, 1] s
-        assert_eq!(csv.lines().count(), 102, "{id}");
+        let case = out.join("cases").join(id);
+        let (headers, columns, meta) = cosim::output::parquet::read(&case.join("results.parquet")).unwrap();
+        // the 101 communication points of [0, 1] s, every variable, the time first
+        assert_eq!(headers[0], "time");
+        assert!(headers.iter().any(|h| h == "osc1.x"), "{headers:?}");
+        assert!(columns.iter().all(|c| c.len() == 101), "{id}");
+        assert_eq!(columns[0][100], 1.0);
+        assert!(meta.is_some_and(|m| m.contains_key("time")), "units in the metadata");
+        assert!(!case.join("results.csv").exists());
+        let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(case.join("run.json")).unwrap()).unwrap();
+        assert_eq!(rj["sweep_case"]["results_kept"], true);
     }
+}
+
+/// The operability diagram: one panel per value of a third factor, the worst margin and the
+/// governing criterion per cell, the envelope (the largest y passing, per x and panel), also
+/// from `cosim sweep plot DIR` with other axes; a column the sweep lacks is refused.
+#[test]
+fn sweep_plot_draws_panels_the_governing_criterion_and_the_envelope() {
+    let dir = tempfile::tempdir().unwrap();
+    system(dir.path(), 1.0, 0.01);
+    // x = x0 cos(√k t) whatever the stiffness k: max |x| = x0 at t = 0, so amplitude ≤ 1 passes iff x0 ≤ 1
+    let f = write(
+        dir.path(),
+        "p.toml",
+        &format!(
+            "system = \"osc.ssd\"\n{FREE}\n[factors]\n\"osc1.x0\" = [0.25, 0.5, 1.5, 2.0]\n\"osc1.stiffness\" = [4.0, 9.0]\n\"scheme\" = [\"jacobi\", \"gauss-seidel\"]\n[criteria]\nonly = [\"amplitude\"]\nlimits = {{ amplitude = 1 }}\n[operability]\nx = \"osc1.stiffness\"\ny = \"osc1.x0\"\npanel = \"scheme\"\n"
+        ),
+    );
+    let out = dir.path().join("out");
+    let (code, _, err) = cosim(&["sweep", f.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, Some(0), "{err}");
+    let sj = sweep_json(&out);
+    assert_eq!(sj["operability"]["panel"], "scheme");
+    assert_eq!(sj["criteria"][0]["scale"], 1.0);
+    assert_eq!(sj["criteria"][0]["sense"], "≤");
+    let op = std::fs::read_to_string(out.join("operability.csv")).unwrap();
+    let lines: Vec<&str> = op.lines().collect();
+    assert!(lines[0].starts_with("osc1.stiffness,osc1.x0,scheme,completed,passed"), "{}", lines[0]);
+    assert_eq!(lines.len(), 1 + 16);
+    for l in &lines[1..] {
+        let c: Vec<&str> = l.split(',').collect();
+        let x0: f64 = c[1].parse().unwrap();
+        assert_eq!(c[4], if x0 <= 1.0 { "1" } else { "0" }, "{l}");
+        assert_eq!(c[7].parse::<f64>().unwrap(), 1.0 - x0, "{l}");
+    }
+    // the envelope: at each mass and in each panel the largest passing x0 is 0.5
+    let env = std::fs::read_to_string(out.join("envelope.csv")).unwrap();
+    let rows: Vec<&str> = env.lines().collect();
+    assert_eq!(rows[0], "scheme,osc1.stiffness,largest osc1.x0 passing");
+    assert_eq!(rows[1..], ["jacobi,4,0.5", "jacobi,9,0.5", "gauss-seidel,4,0.5", "gauss-seidel,9,0.5", "all,4,0.5", "all,9,0.5"]);
+    for png in ["operability.png", "envelope.png"] {
+        let b = std::fs::read(out.join(png)).unwrap();
+        assert_eq!(&b[1..4], b"PNG", "{png}");
+    }
+    // again with other axes, into another folder: scheme along x is not a number, so no envelope
+    let other = dir.path().join("other");
+    let (code, table, err) = cosim(&["sweep", "plot", out.to_str().unwrap(), "--x", "scheme", "--y", "osc1.x0", "--panel", "", "--output", other.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(table.contains("osc1.x0 \\ scheme"), "{table}");
+    assert!(other.join("operability.png").is_file() && !other.join("envelope.png").exists());
+    let op = std::fs::read_to_string(other.join("operability.csv")).unwrap();
+    // over the stiffnesses: two cases a cell
+    assert!(op.lines().skip(1).all(|l| l.split(',').nth(2) == Some("2")), "{op}");
+    let (code, _, err) = cosim(&["sweep", "plot", out.to_str().unwrap(), "--x", "osc1.nope"]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("'osc1.nope' is not a column of this sweep"), "{err}");
+    let (code, _, err) = cosim(&["sweep", "plot", dir.path().join("nowhere").to_str().unwrap()]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("is not a folder"), "{err}");
 }
 
 /// A bad sweep file is refused with one error naming the key, before any case runs: nothing is
@@ -497,4 +569,36 @@ fn shards_split_the_cases_and_a_final_run_collects_them() {
         let (code, _, err) = cosim(&["sweep", f.to_str().unwrap(), "--shard", bad]);
         assert_eq!(code, Some(1), "{bad}: {err}");
     }
+}
+
+/// Bug: a case's content hash left out the files the system file references, so editing a
+/// parameter set (`.ssv`) that a ParameterBinding reads reran nothing and kept the stale rows.
+/// Now the hash covers them, and `--files` lists everything a case reads.
+#[test]
+fn a_changed_parameter_set_file_changes_the_case_hash() {
+    let dir = tempfile::tempdir().unwrap();
+    oscillator_fmu(dir.path(), "oscillator.fmu", |s| s);
+    let ssv = |x0: f64| {
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssv:ParameterSet version="1.0" name="p" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"><ssv:Parameters>
+<ssv:Parameter name="x0"><ssv:Real value="{x0}"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet>
+"#
+        )
+    };
+    std::fs::write(dir.path().join("p.ssv"), ssv(1.0)).unwrap();
+    let ssd = one_oscillator_ssd("osc", "oscillator.fmu", 1.0, 0.01, r#"<cosim:OpenInput variable="osc1.force" reason="free"/><cosim:OpenInput variable="osc1.port.velocity" reason="mode 0"/>"#)
+        .replace(r#"type="application/x-fmu-sharedlibrary"/>"#, r#"type="application/x-fmu-sharedlibrary"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"/></ssd:ParameterBindings></ssd:Component>"#);
+    std::fs::write(dir.path().join("osc.ssd"), ssd).unwrap();
+    let f = write(dir.path(), "s.toml", "system = \"osc.ssd\"\n[factors]\n\"osc1.damping\" = [0.0, 0.1]\n");
+    let before: Vec<String> = Sweep::load(&f).unwrap().cases.iter().map(|c| c.hash.clone()).collect();
+    std::fs::write(dir.path().join("p.ssv"), ssv(2.0)).unwrap();
+    let after: Vec<String> = Sweep::load(&f).unwrap().cases.iter().map(|c| c.hash.clone()).collect();
+    assert!(before.iter().zip(&after).all(|(a, b)| a != b), "{before:?} {after:?}");
+    // the files a case reads, for a runner that copies them to another machine
+    let (code, out, err) = cosim(&["sweep", f.to_str().unwrap(), "--files"]);
+    assert_eq!(code, Some(0), "{err}");
+    let names: Vec<String> = out.lines().map(|l| Path::new(l).file_name().unwrap().to_string_lossy().into_owned()).collect();
+    assert_eq!(names, ["s.toml", "osc.ssd", "p.ssv", "oscillator.fmu"]);
+    assert!(out.lines().all(|l| Path::new(l).is_absolute() && Path::new(l).is_file()), "{out}");
 }

@@ -1,9 +1,9 @@
 //! The `cosim sweep` command: its arguments, what it prints, its exit code, and the heat map.
 
-use super::run::{Cell, Options};
+use super::run::Options;
 use super::spec::Sweep;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
@@ -19,10 +19,14 @@ pub const AFTER_HELP: &str = "Exit codes: 0 every case ran to the end with statu
 
 /// `cosim sweep` arguments.
 #[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct SweepArgs {
+    #[command(subcommand)]
+    pub command: Option<SweepCommand>,
     /// The sweep file (TOML): base system, factors or a case table, seeds, derived settings,
     /// criteria (README, "Sweeps")
-    pub sweep: PathBuf,
+    #[arg(required = true)]
+    pub sweep: Option<PathBuf>,
     /// Output directory: cases/<id>/run.json, summary.csv, operability.csv and .png, sweep.json;
     /// default out/<sweep file name>. Cases already complete there (same content hash) are skipped
     #[arg(long, short)]
@@ -30,7 +34,7 @@ pub struct SweepArgs {
     /// Worker threads, each running one case at a time (default: the number of cores)
     #[arg(long, short)]
     pub jobs: Option<usize>,
-    /// What to keep of each case besides its run.json: `results` keeps its results.csv
+    /// What to keep of each case besides its run.json: `results` keeps its time series (results.parquet)
     #[arg(long, value_enum)]
     pub keep: Option<Keep>,
     /// Run again the cases recorded as failed (a rerun otherwise skips every recorded case)
@@ -42,11 +46,59 @@ pub struct SweepArgs {
     /// Validate the sweep file and list the cases without running them
     #[arg(long)]
     pub list: bool,
+    /// Validate the sweep file and print every file a case reads, one absolute path a line
+    /// (the sweep file, its case table, the system file and what it references, the FMUs):
+    /// what a runner copies to a machine that does not share this file system
+    #[arg(long, conflicts_with = "list")]
+    pub files: bool,
     /// Run only every N-th case from the K-th (K/N, K from 0): several processes or machines
     /// sharing one output folder split the cases; a run without --shard afterwards finds them
     /// done and writes summary.csv (tools/sweep/dask_sweep.py does this on Dask)
     #[arg(long, value_parser = parse_shard)]
     pub shard: Option<(usize, usize)>,
+}
+
+/// `cosim sweep plot`.
+#[derive(clap::Subcommand, Debug)]
+pub enum SweepCommand {
+    /// Draw the operability diagram of a sweep folder again (operability.png and .csv, and
+    /// envelope.png and .csv when x and y are numbers), from its summary.csv and sweep.json
+    Plot(PlotArgs),
+}
+
+/// `cosim sweep plot` arguments.
+#[derive(clap::Args, Debug)]
+pub struct PlotArgs {
+    /// The sweep's output folder (with summary.csv and sweep.json)
+    pub dir: PathBuf,
+    /// The setting along the diagram's columns (default: the sweep file's operability.x)
+    #[arg(long)]
+    pub x: Option<String>,
+    /// The setting along its rows (default: operability.y; "" for none)
+    #[arg(long)]
+    pub y: Option<String>,
+    /// One panel per value of this setting (default: operability.panel; "" for none)
+    #[arg(long)]
+    pub panel: Option<String>,
+    /// Where to write the files (default: the sweep folder)
+    #[arg(long, short)]
+    pub output: Option<PathBuf>,
+}
+
+/// Runs `cosim sweep plot`: prints the table and the files written.
+pub fn plot(a: &PlotArgs) -> Result<(), String> {
+    if !a.dir.is_dir() {
+        return Err(format!("{} is not a folder: give the output folder of a cosim sweep (with summary.csv and sweep.json)", a.dir.display()));
+    }
+    let l = super::plot::layout(&a.dir, a.x.as_deref(), a.y.as_deref(), a.panel.as_deref())?;
+    let into = a.output.clone().unwrap_or_else(|| a.dir.clone());
+    std::fs::create_dir_all(&into).map_err(|e| format!("cannot create {}: {e}", into.display()))?;
+    let w = super::plot::write_all(&a.dir, &l, &into)?;
+    print!("{}", w.text);
+    for f in &w.files {
+        eprintln!("wrote {}", f.display());
+    }
+    Ok(())
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
@@ -60,7 +112,7 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
 pub enum Keep {
-    /// Each case's results.csv (the time series)
+    /// Each case's time series, results.parquet (every recorded variable, units in its metadata)
     Results,
 }
 
@@ -77,11 +129,23 @@ pub fn main(a: &SweepArgs, interrupt: Arc<AtomicBool>) -> Result<Ended, String> 
     if a.jobs == Some(0) {
         return Err("--jobs must be at least 1".into());
     }
-    let sweep = Sweep::load(&a.sweep)?;
+    if let Some(SweepCommand::Plot(p)) = &a.command {
+        plot(p)?;
+        return Ok(Ended::Code(EXIT_OK));
+    }
+    let file = a.sweep.as_ref().ok_or("give a sweep file (TOML) or `plot DIR`")?;
+    let sweep = Sweep::load(file)?;
     let out = a.output.clone().unwrap_or_else(|| {
-        let stem = a.sweep.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
+        let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
         crate::output::default_output_dir(&stem)
     });
+    if a.files {
+        for f in &sweep.inputs {
+            let f = std::fs::canonicalize(f).or_else(|_| std::path::absolute(f)).unwrap_or_else(|_| f.clone());
+            println!("{}", f.display());
+        }
+        return Ok(Ended::Code(EXIT_OK));
+    }
     if a.list {
         let mut w = csv::Writer::from_writer(std::io::stdout());
         let mut h = vec!["case".to_string()];
@@ -111,7 +175,7 @@ pub fn main(a: &SweepArgs, interrupt: Arc<AtomicBool>) -> Result<Ended, String> 
     if !a.quiet {
         eprintln!(
             "{}: {} cases: {} run now, {} done before, {} not ok{}; summary in {}",
-            a.sweep.display(),
+            file.display(),
             r.total,
             r.ran,
             r.skipped,
@@ -130,78 +194,4 @@ pub fn main(a: &SweepArgs, interrupt: Arc<AtomicBool>) -> Result<Ended, String> 
     } else {
         Ended::Code(EXIT_OK)
     })
-}
-
-fn font() -> bool {
-    static OK: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *OK.get_or_init(|| match crate::output::plot::find_font().and_then(|p| std::fs::read(p).ok()) {
-        Some(bytes) => plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, Box::leak(bytes.into_boxed_slice())).is_ok(),
-        None => false,
-    })
-}
-
-/// The operability table as a heat map: one cell per pair of values, coloured from red (no case
-/// passes) to green (all pass), with passed/completed written in it.
-pub fn heat_map(sweep: &Sweep, cells: &[Cell], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
-    use plotters::prelude::*;
-    let Some((xn, yn)) = &sweep.operability else { return Ok(()) };
-    let mut xs: Vec<String> = Vec::new();
-    let mut ys: Vec<String> = Vec::new();
-    for c in cells {
-        if !xs.contains(&c.x) {
-            xs.push(c.x.clone());
-        }
-        let y = c.y.clone().unwrap_or_default();
-        if !ys.contains(&y) {
-            ys.push(y);
-        }
-    }
-    let text = font();
-    let (w, h) = (160 + 110 * xs.len() as u32, 140 + 70 * ys.len() as u32);
-    let root = BitMapBackend::new(path, (w.max(480), h.max(260))).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut b = ChartBuilder::on(&root);
-    b.margin(20);
-    if text {
-        b.caption("Fraction of cases passing every criterion", ("sans-serif", 18)).x_label_area_size(45).y_label_area_size(90);
-    }
-    let mut chart = b.build_cartesian_2d(-0.5f64..xs.len() as f64 - 0.5, -0.5f64..ys.len() as f64 - 0.5)?;
-    if text {
-        let (xs2, ys2) = (xs.clone(), ys.clone());
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(xn.as_str())
-            .y_desc(yn.as_deref().unwrap_or(""))
-            .x_labels(xs.len().max(2) * 4 + 1)
-            .y_labels(ys.len().max(2) * 4 + 1)
-            .x_label_formatter(&move |v| label(&xs2, *v))
-            .y_label_formatter(&move |v| label(&ys2, *v))
-            .label_style(("sans-serif", 13))
-            .draw()?;
-    }
-    for c in cells {
-        let i = xs.iter().position(|x| *x == c.x).unwrap_or(0) as f64;
-        let j = ys.iter().position(|y| Some(y) == c.y.as_ref() || (c.y.is_none() && y.is_empty())).unwrap_or(0) as f64;
-        let color = match c.fraction() {
-            None => RGBColor(200, 200, 200),
-            Some(f) => RGBColor((215.0 * (1.0 - f) + 40.0 * f) as u8, (60.0 * (1.0 - f) + 170.0 * f) as u8, 60),
-        };
-        chart.draw_series(std::iter::once(Rectangle::new([(i - 0.48, j - 0.48), (i + 0.48, j + 0.48)], color.filled())))?;
-        if text {
-            let t = if c.completed == 0 { "-".to_string() } else { format!("{}/{}", c.passed, c.completed) };
-            chart.draw_series(std::iter::once(Text::new(t, (i - 0.15, j + 0.1), ("sans-serif", 16).into_font().color(&WHITE))))?;
-        }
-    }
-    root.present()?;
-    Ok(())
-}
-
-/// The value name at an integer position of a category axis, nothing between.
-fn label(names: &[String], v: f64) -> String {
-    let k = v.round();
-    if (v - k).abs() > 1e-6 || k < 0.0 {
-        return String::new();
-    }
-    names.get(k as usize).cloned().unwrap_or_default()
 }

@@ -11,6 +11,7 @@
 
 pub mod cli;
 pub mod expr;
+pub mod plot;
 pub mod run;
 pub mod spec;
 

@@ -88,7 +88,10 @@ fn run_case(sweep: &Sweep, case: &Case, out: &Path, keep_results: bool) -> serde
     let _ = crate::import::cache::take_served();
     let mut options = super::run_options(&case.settings);
     options.output = Some(dir.clone());
-    if !keep_results {
+    if keep_results {
+        // the kept time series in Parquet: typed, compressed, units in its metadata
+        options.format = crate::output::Format::Parquet;
+    } else {
         // results.csv is deleted after the run: record only every RECORD_EVERY-th point (and
         // the last) instead of writing the whole series (half the run time of the riser
         // system). The criteria and the declared bounds still see every communication step;
@@ -174,7 +177,7 @@ fn run_case(sweep: &Sweep, case: &Case, out: &Path, keep_results: bool) -> serde
         "initialize_seconds": times.1,
         "run_seconds": times.2,
         "stepping_seconds": stepping,
-        "results_kept": keep_results && dir.join("results.csv").is_file(),
+        "results_kept": keep_results && dir.join("results.parquet").is_file(),
     });
     if let Err(e) = crate::output::write_json(&dir.join("run.json"), &json) {
         // not recorded: the next run does it again
@@ -253,7 +256,7 @@ pub fn row(sweep: &Sweep, case: &Case, json: &serde_json::Value) -> Vec<String> 
 }
 
 /// Writes `path` atomically (a temporary file renamed into place).
-fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     write_atomic_with(path, |tmp| std::fs::write(tmp, bytes))
 }
 
@@ -283,105 +286,6 @@ fn write_summary(sweep: &Sweep, out: &Path, done: &BTreeMap<String, serde_json::
     let bytes = w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
     write_atomic(&out.join("summary.csv"), &bytes)?;
     write_atomic_with(&out.join("summary.parquet"), |tmp| crate::output::parquet::write_table(tmp, &head, &rows))
-}
-
-/// One cell of the operability table.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Cell {
-    pub x: String,
-    pub y: Option<String>,
-    /// Cases of the sweep in this cell (over the other factors and the seeds).
-    pub cases: usize,
-    /// Of them, those with a result.
-    pub completed: usize,
-    /// Of them, those that pass every selected criterion with status ok or terminated.
-    pub passed: usize,
-}
-
-impl Cell {
-    /// The fraction of the completed cases that pass (None when none completed).
-    pub fn fraction(&self) -> Option<f64> {
-        (self.completed > 0).then(|| self.passed as f64 / self.completed as f64)
-    }
-}
-
-/// The operability table: for each pair of values of the two chosen settings (in the order the
-/// cases first take them), the fraction of the cases that pass.
-pub fn operability(sweep: &Sweep, done: &BTreeMap<String, serde_json::Value>) -> Vec<Cell> {
-    let Some((xn, yn)) = &sweep.operability else { return vec![] };
-    let mut cells: Vec<Cell> = Vec::new();
-    for c in &sweep.cases {
-        let x = c.get(xn).map(|v| v.text()).unwrap_or_default();
-        let y = yn.as_ref().map(|y| c.get(y).map(|v| v.text()).unwrap_or_default());
-        let k = match cells.iter().position(|e| e.x == x && e.y == y) {
-            Some(k) => k,
-            None => {
-                cells.push(Cell { x, y, cases: 0, completed: 0, passed: 0 });
-                cells.len() - 1
-            }
-        };
-        cells[k].cases += 1;
-        if let Some(j) = done.get(&c.id) {
-            cells[k].completed += 1;
-            if passes(sweep, j) {
-                cells[k].passed += 1;
-            }
-        }
-    }
-    cells
-}
-
-fn write_operability(sweep: &Sweep, out: &Path, cells: &[Cell]) -> std::io::Result<()> {
-    let Some((xn, yn)) = &sweep.operability else { return Ok(()) };
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut h = vec![xn.clone()];
-    if let Some(y) = yn {
-        h.push(y.clone());
-    }
-    h.extend(["cases", "completed", "passed", "fraction passing"].map(String::from));
-    w.write_record(&h)?;
-    for c in cells {
-        let mut r = vec![c.x.clone()];
-        if let Some(y) = &c.y {
-            r.push(y.clone());
-        }
-        r.extend([c.cases.to_string(), c.completed.to_string(), c.passed.to_string(), num(c.fraction())]);
-        w.write_record(&r)?;
-    }
-    let bytes = w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
-    write_atomic(&out.join("operability.csv"), &bytes)
-}
-
-/// The table as text: one row per y value, one column per x value, passed/completed in each.
-pub fn operability_text(sweep: &Sweep, cells: &[Cell]) -> Option<String> {
-    let (xn, yn) = sweep.operability.as_ref()?;
-    let mut xs: Vec<&str> = Vec::new();
-    let mut ys: Vec<Option<&str>> = Vec::new();
-    for c in cells {
-        if !xs.contains(&c.x.as_str()) {
-            xs.push(&c.x);
-        }
-        if !ys.contains(&c.y.as_deref()) {
-            ys.push(c.y.as_deref());
-        }
-    }
-    let corner = format!("{} \\ {xn}", yn.as_deref().unwrap_or(""));
-    let w0 = corner.chars().count().max(ys.iter().map(|y| y.unwrap_or("").len()).max().unwrap_or(0));
-    let mut s = format!("{corner:<w0$}");
-    for x in &xs {
-        s.push_str(&format!(" {x:>9}"));
-    }
-    s.push('\n');
-    for y in &ys {
-        s.push_str(&format!("{:<w0$}", y.unwrap_or("")));
-        for x in &xs {
-            let cell = cells.iter().find(|c| c.x == *x && c.y.as_deref() == *y);
-            let t = cell.map(|c| if c.completed == 0 { "-".to_string() } else { format!("{}/{}", c.passed, c.completed) }).unwrap_or_default();
-            s.push_str(&format!(" {t:>9}"));
-        }
-        s.push('\n');
-    }
-    Some(s)
 }
 
 enum Msg {
@@ -514,7 +418,6 @@ pub fn run(sweep: &Sweep, o: &Options) -> Result<Outcome, String> {
         pb.finish_and_clear();
     }
     let summary_path = out.join("summary.csv");
-    let cells = operability(sweep, &done);
     let remaining = sweep.cases.len() - done.len();
     if !collects {
         let interrupted = stop.load(Ordering::SeqCst) && todo.iter().any(|&i| !done.contains_key(&sweep.cases[i].id));
@@ -536,12 +439,6 @@ pub fn run(sweep: &Sweep, o: &Options) -> Result<Outcome, String> {
     if let Some(e) = write_error {
         eprintln!("warning: writing {} failed once during the sweep ({e}); it is complete now", summary_path.display());
     }
-    write_operability(sweep, out, &cells).map_err(|e| format!("cannot write {}: {e}", out.join("operability.csv").display()))?;
-    if !cells.is_empty() {
-        if let Err(e) = super::cli::heat_map(sweep, &cells, &out.join("operability.png")) {
-            eprintln!("warning: cannot draw {}: {e}", out.join("operability.png").display());
-        }
-    }
     let interrupted = remaining > 0 && stop.load(Ordering::SeqCst);
     let mean_overhead_seconds = (!overheads.is_empty()).then(|| overheads.iter().sum::<f64>() / overheads.len() as f64);
     let status_counts: BTreeMap<String, usize> = done.values().fold(BTreeMap::new(), |mut m, j| {
@@ -555,7 +452,9 @@ pub fn run(sweep: &Sweep, o: &Options) -> Result<Outcome, String> {
         "fmus": sweep.fmus.iter().map(|(p, h)| serde_json::json!({"fmu": p.display().to_string(), "sha256": h})).collect::<Vec<_>>(),
         "cosim_version": env!("CARGO_PKG_VERSION"),
         "columns": sweep.columns,
-        "criteria": sweep.criteria.iter().map(|c| serde_json::json!({"name": c.name, "limit_override": c.limit})).collect::<Vec<_>>(),
+        "column_units": sweep.units,
+        "criteria": criteria_meta(sweep, &done),
+        "operability": sweep.operability.as_ref().map(|(x, y)| serde_json::json!({"x": x, "y": y, "panel": sweep.panel})),
         "cases": sweep.cases.len(),
         "completed": done.len(),
         "remaining": remaining,
@@ -572,6 +471,20 @@ pub fn run(sweep: &Sweep, o: &Options) -> Result<Outcome, String> {
         "fmu_archives_reused": cache.1,
     });
     crate::output::write_json(&out.join("sweep.json"), &provenance).map_err(|e| format!("cannot write {}: {e}", out.join("sweep.json").display()))?;
+    // the operability diagram, from the files just written (as `cosim sweep plot` reads them)
+    let operability = match &sweep.operability {
+        None => None,
+        Some((x, y)) => {
+            let l = super::plot::layout(out, Some(x), Some(y.as_deref().unwrap_or("")), Some(sweep.panel.as_deref().unwrap_or("")))?;
+            match super::plot::write_all(out, &l, out) {
+                Ok(w) => Some(w.text),
+                Err(e) => {
+                    eprintln!("warning: {e}");
+                    None
+                }
+            }
+        }
+    };
     Ok(Outcome {
         total: sweep.cases.len(),
         skipped,
@@ -579,10 +492,33 @@ pub fn run(sweep: &Sweep, o: &Options) -> Result<Outcome, String> {
         not_ok: done.values().filter(|j| not_ok(j)).count(),
         remaining,
         interrupted,
-        operability: operability_text(sweep, &cells),
+        operability,
         mean_overhead_seconds,
         fmu_cache: cache,
     })
+}
+
+/// The selected criteria for sweep.json: name, the sweep file's override, and what the
+/// operability diagram needs (unit, sense, the limit judged with, the scale of its margin),
+/// from the first case record that has the criterion.
+fn criteria_meta(sweep: &Sweep, done: &BTreeMap<String, serde_json::Value>) -> Vec<serde_json::Value> {
+    sweep
+        .criteria
+        .iter()
+        .map(|c| {
+            let rec = done.values().filter_map(|j| j["criteria"].as_array()).flatten().find(|x| x["name"] == c.name.as_str());
+            let limit = c.limit.or_else(|| rec.and_then(|r| r["limit"].as_f64()));
+            let scale = c.scale.or_else(|| limit.map(f64::abs).filter(|l| *l > 0.0));
+            serde_json::json!({
+                "name": c.name,
+                "limit_override": c.limit,
+                "limit": limit,
+                "sense": rec.and_then(|r| r["sense"].as_str()),
+                "unit": rec.and_then(|r| r["unit"].as_str()),
+                "scale": scale,
+            })
+        })
+        .collect()
 }
 
 /// Seconds since the Unix epoch.

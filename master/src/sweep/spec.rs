@@ -6,6 +6,7 @@ use crate::slave::VarType;
 use crate::system::{var_type, SystemFile};
 use fmi2::description::{Causality, Variability};
 use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A value a case gives a setting.
@@ -89,6 +90,9 @@ pub struct SelectedCriterion {
     pub name: String,
     /// `Some` when the sweep file overrides the system file's limit.
     pub limit: Option<f64>,
+    /// The margin that counts as 100 % in the operability diagram (`criteria.scales`); `None`:
+    /// the limit's magnitude (a criterion with limit 0 and no scale counts as pass or fail only).
+    pub scale: Option<f64>,
 }
 
 /// A validated sweep.
@@ -104,10 +108,19 @@ pub struct Sweep {
     pub criteria: Vec<SelectedCriterion>,
     /// The two settings of the operability table (x, y); `None` for y with one column only.
     pub operability: Option<(String, Option<String>)>,
+    /// The setting with one panel of the operability diagram per value (`operability.panel`).
+    pub panel: Option<String>,
+    /// The unit of each column (from the FMUs' model descriptions; `s` for start, stop, step;
+    /// empty when it has none).
+    pub units: BTreeMap<String, String>,
     /// The FMU archives of the system (in component order) and their SHA-256.
     pub fmus: Vec<(PathBuf, String)>,
     /// SHA-256 of the system file.
     pub system_sha256: String,
+    /// Every file a case reads, for a runner that copies the sweep to another machine: the
+    /// sweep file, its case table, the system file and the files it references, the FMUs (an
+    /// `.ssp` holds its own).
+    pub inputs: Vec<PathBuf>,
 }
 
 const TOP_KEYS: [&str; 9] = ["system", "combine", "fixed", "factors", "cases", "seeds", "derived", "criteria", "operability"];
@@ -230,6 +243,18 @@ impl Ctx<'_> {
             return Err(self.err(key, format!("'{name}' is {} {}, not a parameter or input a run can set", v.variability, v.causality)));
         }
         Ok(Target::Variable(var_type(v)))
+    }
+
+    /// The unit of a column: a master setting's (`s` for the times), a variable's from its
+    /// FMU's model description (its own or its declared type's), else empty.
+    fn unit_of(&self, name: &str) -> String {
+        if matches!(name, "start" | "stop" | "step") {
+            return "s".into();
+        }
+        let Some((inst, var)) = name.split_once('.') else { return String::new() };
+        let Some(i) = self.sys.components.iter().position(|c| c.name == inst) else { return String::new() };
+        let md = &self.descriptions[i];
+        md.variable(var).and_then(|v| v.unit().map(str::to_string).or_else(|| crate::execution::declared_type_unit(md, v))).unwrap_or_default()
     }
 
     /// A TOML value for a setting of `target`.
@@ -382,6 +407,7 @@ impl Sweep {
             Some(toml::Value::String(s)) if s == "factorial" || s == "zip" => s.as_str(),
             Some(v) => return Err(ctx.err("combine", format!("{} is not \"factorial\" or \"zip\"", show(v)))),
         };
+        let mut case_table = None;
         match (table(&ctx, &doc, "factors")?, doc.get("cases")) {
             (Some(_), Some(_)) => return Err(ctx.err("cases", "give either [factors] or a case table (cases = \"file.csv\"), not both")),
             (None, None) => {}
@@ -438,6 +464,7 @@ impl Sweep {
                 }
                 let rel = v.as_str().ok_or_else(|| ctx.err("cases", format!("must be the path of a CSV file, not {}", show(v))))?;
                 let csv_path = base.join(rel);
+                case_table = Some(csv_path.clone());
                 let mut rd = csv::ReaderBuilder::new()
                     .trim(csv::Trim::All)
                     .from_path(&csv_path)
@@ -561,9 +588,9 @@ impl Sweep {
 
         // criteria
         let declared: Vec<&str> = sys.settings.criteria.iter().map(|c| c.name.as_str()).collect();
-        let mut criteria: Vec<SelectedCriterion> = declared.iter().map(|n| SelectedCriterion { name: n.to_string(), limit: None }).collect();
+        let mut criteria: Vec<SelectedCriterion> = declared.iter().map(|n| SelectedCriterion { name: n.to_string(), limit: None, scale: None }).collect();
         if let Some(t) = table(&ctx, &doc, "criteria")? {
-            check_keys(&ctx, t, "criteria", &["only", "limits"])?;
+            check_keys(&ctx, t, "criteria", &["only", "limits", "scales"])?;
             let known = |key: &str, n: &str| -> Result<(), String> {
                 if declared.contains(&n) {
                     Ok(())
@@ -587,7 +614,7 @@ impl Sweep {
                     if criteria.iter().any(|c| c.name == n) {
                         return Err(ctx.err(&key, format!("'{n}' is listed twice")));
                     }
-                    criteria.push(SelectedCriterion { name: n.to_string(), limit: None });
+                    criteria.push(SelectedCriterion { name: n.to_string(), limit: None, scale: None });
                 }
             }
             if let Some(v) = t.get("limits") {
@@ -600,11 +627,22 @@ impl Sweep {
                     c.limit = Some(lim);
                 }
             }
+            if let Some(v) = t.get("scales") {
+                let l = v.as_table().ok_or_else(|| ctx.err("criteria.scales", "must be a table of criterion name = the margin that counts as 100 % in the operability diagram"))?;
+                for (n, x) in l {
+                    let key = format!("criteria.scales.\"{n}\"");
+                    known(&key, n)?;
+                    let sc = x.as_float().or_else(|| x.as_integer().map(|i| i as f64)).filter(|f| f.is_finite() && *f > 0.0).ok_or_else(|| ctx.err(&key, format!("{} is not a positive finite number", show(x))))?;
+                    let c = criteria.iter_mut().find(|c| c.name == *n).ok_or_else(|| ctx.err(&key, format!("'{n}' is not among criteria.only")))?;
+                    c.scale = Some(sc);
+                }
+            }
         }
 
         let columns: Vec<String> = cols.iter().map(|(n, _)| n.clone()).chain(derived.iter().map(|(n, ..)| n.clone())).collect();
 
         // operability
+        let mut panel = None;
         let operability = match table(&ctx, &doc, "operability")? {
             None => match columns.len() {
                 0 => None,
@@ -612,7 +650,7 @@ impl Sweep {
                 _ => Some((columns[0].clone(), Some(columns[1].clone()))),
             },
             Some(t) => {
-                check_keys(&ctx, t, "operability", &["x", "y"])?;
+                check_keys(&ctx, t, "operability", &["x", "y", "panel"])?;
                 let pick = |k: &str| -> Result<Option<String>, String> {
                     match t.get(k) {
                         None => Ok(None),
@@ -625,9 +663,17 @@ impl Sweep {
                 if y.as_ref() == Some(&x) {
                     return Err(ctx.err("operability.y", "is the same as x"));
                 }
+                panel = pick("panel")?;
+                if panel.as_ref().is_some_and(|p| *p == x || Some(p) == y.as_ref()) {
+                    return Err(ctx.err("operability.panel", "is the same as x or y"));
+                }
+                if panel.is_some() && y.is_none() {
+                    return Err(ctx.err("operability.panel", "needs operability.y too"));
+                }
                 Some((x, y))
             }
         };
+        let units: BTreeMap<String, String> = columns.iter().map(|c| (c.clone(), ctx.unit_of(c))).collect();
 
         // hashes of what a case's result depends on
         let sys_bytes = std::fs::read(&system).map_err(|e| format!("{}: system: cannot read {}: {e}", path.display(), system.display()))?;
@@ -637,6 +683,21 @@ impl Sweep {
             let b = std::fs::read(&c.path).map_err(|e| format!("{}: system: cannot read {}: {e}", path.display(), c.shown.display()))?;
             fmus.push((c.shown.clone(), hex(&Sha256::digest(&b))));
         }
+        // the parameter sets and plot descriptions the system file reads change a case too
+        let mut referenced = Vec::new();
+        for p in &sys.referenced {
+            let b = std::fs::read(p).map_err(|e| format!("{}: system: cannot read {}: {e}", path.display(), p.display()))?;
+            referenced.push(hex(&Sha256::digest(&b)));
+        }
+        let is_ssp = sys._unpacked.is_some();
+        let mut inputs: Vec<PathBuf> = vec![path.to_path_buf()];
+        inputs.extend(case_table.clone());
+        inputs.push(system.clone());
+        if !is_ssp {
+            inputs.extend(sys.referenced.iter().cloned());
+            inputs.extend(sys.components.iter().map(|c| c.path.clone()));
+        }
+        inputs.dedup();
 
         // expand
         let n_cases = rows.len() * seeds.len().max(1);
@@ -672,11 +733,11 @@ impl Sweep {
                 }
                 // the run settings of the case, resolved as `cosim run` resolves them
                 crate::execution::resolve(&sys, &super::run_options(&settings)).map_err(|e| format!("{}: case {id} ({}): {e}", path.display(), describe(&settings)))?;
-                let hash = case_hash(&sys_bytes, &fmus, &settings);
+                let hash = case_hash(&sys_bytes, &fmus, &referenced, &settings);
                 cases.push(Case { id, settings, hash });
             }
         }
-        Ok(Sweep { file: path.to_path_buf(), system, columns, cases, criteria, operability, fmus, system_sha256 })
+        Ok(Sweep { file: path.to_path_buf(), system, columns, cases, criteria, operability, panel, units, fmus, system_sha256, inputs })
     }
 }
 
@@ -688,13 +749,18 @@ pub fn describe(settings: &[Setting]) -> String {
 /// The content hash of a case: SHA-256 over a format tag, the `cosim` version, the system
 /// file's bytes, each FMU's SHA-256 (component order) and the settings sorted by name, each
 /// `name=value` with the value's type.
-fn case_hash(system: &[u8], fmus: &[(PathBuf, String)], settings: &[Setting]) -> String {
+fn case_hash(system: &[u8], fmus: &[(PathBuf, String)], referenced: &[String], settings: &[Setting]) -> String {
     let mut h = Sha256::new();
     h.update(b"riser-cosim sweep case 1\n");
     h.update(format!("cosim {}\n", env!("CARGO_PKG_VERSION")).as_bytes());
     h.update((system.len() as u64).to_le_bytes());
     h.update(system);
     for (_, f) in fmus {
+        h.update(f.as_bytes());
+        h.update(b"\n");
+    }
+    for f in referenced {
+        h.update(b"referenced ");
         h.update(f.as_bytes());
         h.update(b"\n");
     }

@@ -194,6 +194,9 @@ pub struct SystemFile {
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
     pub settings: MasterSettings,
+    /// The files besides the FMUs that the system file reads (parameter-binding sources, plot
+    /// descriptions), in document order; inside the unpacked archive for an `.ssp`.
+    pub referenced: Vec<PathBuf>,
     /// Unpack directory of an .ssp (kept alive while the system is used).
     pub _unpacked: Option<import::tempdir::TempDir>,
     /// What is left of the run's unpack budget after the .ssp itself was unpacked; the FMUs
@@ -243,6 +246,21 @@ fn read_parameter_set(file: &Path, set: &Element) -> Result<Vec<ParameterValue>,
         }
     }
     Ok(out)
+}
+
+/// The `source` files of the parameter bindings and plot descriptions under `el`.
+fn referenced_files(el: &Element, base: &Path, out: &mut Vec<PathBuf>) {
+    for c in &el.children {
+        if matches!(c.local_name(), "ParameterBinding" | "Plots") {
+            if let Some(src) = c.get("source") {
+                let p = base.join(src);
+                if !out.contains(&p) {
+                    out.push(p);
+                }
+            }
+        }
+        referenced_files(c, base, out);
+    }
 }
 
 /// Reads the parameter bindings under `el` (component or system level).
@@ -497,7 +515,9 @@ impl SystemFile {
             }
         }
         let name = root.get("name").unwrap_or("system").to_string();
-        Ok(SystemFile { path: file.to_path_buf(), name, components, connections, start_time, stop_time, settings, _unpacked: None, budget: import::unpack::Limits::default() })
+        let mut referenced = Vec::new();
+        referenced_files(&root, base, &mut referenced);
+        Ok(SystemFile { path: file.to_path_buf(), name, components, connections, start_time, stop_time, settings, referenced, _unpacked: None, budget: import::unpack::Limits::default() })
     }
 }
 
