@@ -6,6 +6,7 @@
 //! - `ssp`   pack `target/ssp/` again from `examples/` with the FMUs already in `target/fmu/` (no build)
 //! - `test`  `fmu`, every Rust test (release), then the FMPy cross-check in a venv under target/
 //!   (with `cosim.exe` built first where a Windows toolchain is installed, for the Wine tests)
+//!   (and tests/rust-fmi, the `fmi`-crate importer, built where libclang is installed: `rust_fmi.rs`)
 //! - `windows` `fmu` and `cosim.exe` (target/win64/x86_64-pc-windows-gnu/release/), or an error
 //!   without a Windows toolchain
 //! - `demo`  `fmu`, build the master, run examples/waves-2m.ssd into out/waves-2m/, plot it
@@ -19,6 +20,7 @@ use std::process::Command;
 
 mod bench;
 mod fmus;
+mod rust_fmi;
 mod study;
 mod win64;
 
@@ -291,6 +293,7 @@ fn test() -> Result<()> {
         _ => {}
     }
     run(cargo().args(["test", "--release", "--workspace", "--no-fail-fast"]))?;
+    let rust_fmi = rust_fmi::build(&root(), &target)?;
     let py = venv()?;
     let root = root();
     say("running the FMPy cross-check (tests/python)");
@@ -299,7 +302,8 @@ fn test() -> Result<()> {
         .current_dir(&root)
         .env("FMU_DIR", root.join("target").join("fmu"))
         .env("COSIM_BIN", root.join("target").join("release").join("cosim"))
-        .env("REPO_ROOT", &root))?;
+        .env("REPO_ROOT", &root)
+        .envs(rust_fmi.map(|bin| ("RUST_FMI_BIN", bin))))?;
     say("all tests passed");
     Ok(())
 }
