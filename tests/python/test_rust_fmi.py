@@ -163,12 +163,14 @@ def test_fmi_crate_steps_of_docs_interop_give_fmpys_recoil(rust_fmi):
         "docs/interop.md does not quote tests/rust-fmi/examples/recoil.rs as it is"
     exe = BIN.parent / "examples" / "recoil"
     assert exe.exists(), f"{exe} is not built (cargo build --examples in tests/rust-fmi)"
-    fmu_path("dat_tensioner")
-    p = subprocess.run([str(exe)], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    fmu = pathlib.Path(fmu_path("dat_tensioner"))
+    # it opens target/fmu/dat_tensioner.fmu relative to where it runs
+    assert fmu.parent.parts[-2:] == ("target", "fmu"), f"FMU_DIR {fmu.parent} does not end in target/fmu"
+    p = subprocess.run([str(exe)], cwd=fmu.parent.parent.parent, capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     m = re.fullmatch(r"min stroke (\S+) m, min velocity (\S+) m/s\n", p.stdout)
     assert m, p.stdout
-    r = simulate_fmu(str(ROOT / "target" / "fmu" / "dat_tensioner.fmu"), start_time=0, stop_time=3, step_size=1e-3,
+    r = simulate_fmu(str(fmu), start_time=0, stop_time=3, step_size=1e-3,
                      output_interval=1e-3, start_values={"rod.force": 288e3}, output=["piston.stroke", "piston.velocity"])
     # the minimum over the steps (FMPy's row 0 is the initialized state, before any step)
     assert float(m[1]) == r["piston.stroke"][1:].min() and float(m[2]) == r["piston.velocity"][1:].min(), p.stdout
