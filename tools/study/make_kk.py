@@ -66,16 +66,16 @@ def convert(text: str, name: str) -> str:
     out = out[:conns.start()] + body + out[conns.end():]
     out = re.sub(r'<cosim:PowerBond [^>]*/>',
                  '<cosim:PowerBond name="rod" forceOutput="tensioner.rod.force_out" forceInput="riser.winch.force"\n'
-                 '            velocityOutput="riser.winch.velocity" velocityInput="tensioner.rod.velocity"/>', out, flags=re.S)
+                 '              velocityOutput="riser.winch.velocity" velocityInput="tensioner.rod.velocity"/>', out, flags=re.S)
     # the inputs left open are those of the other (kinetic-kinematic) direction
     out = re.sub(r'\s*<cosim:OpenInput variable="(riser\.winch\.force|tensioner\.rod\.velocity)"[^>]*/>', '', out)
     out = out.replace(
         '<cosim:OpenInput variable="riser.disconnect"',
         '<cosim:OpenInput variable="riser.winch.payout_rate" reason="kinetic-kinematic exchange only (coupling.mode = 0)"/>\n'
-        '        <cosim:OpenInput variable="tensioner.rod.force" reason="kinetic-kinematic exchange only (coupling.mode = 0)"/>\n'
-        '        <cosim:OpenInput variable="riser.winch.payout" reason="kinetic-kinematic exchange only (coupling.mode = 0)"/>\n'
-        '        <cosim:OpenInput variable="tensioner.rod.accel" reason="kinetic-kinematic exchange only (coupling.mode = 0)"/>\n'
-        '        <cosim:OpenInput variable="riser.disconnect"', 1)
+        '          <cosim:OpenInput variable="tensioner.rod.force" reason="kinetic-kinematic exchange only (coupling.mode = 0)"/>\n'
+        '          <cosim:OpenInput variable="riser.winch.payout" reason="kinetic-kinematic exchange only (coupling.mode = 0)"/>\n'
+        '          <cosim:OpenInput variable="tensioner.rod.accel" reason="kinetic-kinematic exchange only (coupling.mode = 0)"/>\n'
+        '          <cosim:OpenInput variable="riser.disconnect"', 1)
     # riser.winch.tension reads 0 in coupling.mode 1; the exchanged static force is riser.winch.force
     out = out.replace('<cosim:ConsistencyCheck a="riser.winch.tension"', '<cosim:ConsistencyCheck a="riser.winch.force"')
     out = re.sub(r'<!-- Scenario .*?-->',
