@@ -12,6 +12,7 @@
 //! - `demo`  `fmu`, build the master, run examples/waves-2m.ssd into out/waves-2m/, plot it
 //! - `study` the coupling study → docs/coupling-study.md (tools/study/study.py)
 //! - `bench` the benchmarks → docs/benchmarks.md (tools/study/bench.py)
+//! - `interop` the FMUs and archives in the other tools that are installed, against cosim (`interop.rs`)
 
 use anyhow::{bail, Context, Result};
 use fmi2::description::{ModelDescription, VarKind};
@@ -20,6 +21,7 @@ use std::process::Command;
 
 mod bench;
 mod fmus;
+mod interop;
 mod rust_fmi;
 mod study;
 mod win64;
@@ -225,6 +227,8 @@ fn ssp_archives(root: &Path, target: &Path) -> Result<()> {
                 extra.push((format!("resources/{src}"), std::fs::read(root.join("examples").join(src))?));
             }
         }
+        // the model name as an identifier (OMSimulator accepts no other); the file keeps the scenario's name
+        let ssd = interop::identifier_model_name(&ssd).with_context(|| format!("{}", p.display()))?;
         let name = p.file_stem().unwrap().to_string_lossy().to_string();
         let out = dir.join(format!("{}.ssp", name));
         // written aside and renamed when complete: a concurrent reader never sees half an archive
@@ -359,12 +363,13 @@ fn main() -> Result<()> {
         Some("figures") => figures(),
         Some("study") => study::run(),
         Some("bench") => bench::run(),
+        Some("interop") => interop::run(),
         Some("venv") => venv().map(|p| println!("{}", p.display())),
         other => {
             if let Some(t) = other {
                 eprintln!("xtask: unknown task '{t}'");
             }
-            eprintln!("usage: cargo xtask <fmu|ssp|test|windows|demo|figures|venv|study|bench>\n  fmu   build and package the FMUs into target/fmu/ (linux64, and win64 where a Windows toolchain is installed)\n  windows  fmu + cosim.exe for Windows (target/win64/x86_64-pc-windows-gnu/release/)\n  ssp   pack target/ssp/*.ssp from examples/*.ssd with the FMUs already in target/fmu/ (no build)\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  figures  run the six scenarios and copy their plots to docs/img/\n  venv  create the Python venv with the pinned FMPy and print its python\n  study coupling study (docs/model.md §6) → docs/coupling-study.md, docs/img/study-*.png (--reuse: keep unchanged runs)\n  bench benchmarks of the five scenarios and the FMPy master → docs/benchmarks.md");
+            eprintln!("usage: cargo xtask <fmu|ssp|test|windows|demo|figures|venv|study|bench|interop>\n  fmu   build and package the FMUs into target/fmu/ (linux64, and win64 where a Windows toolchain is installed)\n  windows  fmu + cosim.exe for Windows (target/win64/x86_64-pc-windows-gnu/release/)\n  ssp   pack target/ssp/*.ssp from examples/*.ssd with the FMUs already in target/fmu/ (no build)\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  figures  run the six scenarios and copy their plots to docs/img/\n  venv  create the Python venv with the pinned FMPy and print its python\n  study coupling study (docs/model.md §6) → docs/coupling-study.md, docs/img/study-*.png (--reuse: keep unchanged runs)\n  bench benchmarks of the five scenarios and the FMPy master → docs/benchmarks.md\n  interop  the FMUs and archives in libcosim, ecos, FMPy and OMSimulator (those found; OMSIMULATOR_PYTHON_PATH) against cosim");
             std::process::exit(2)
         }
     }
