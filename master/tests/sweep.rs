@@ -602,3 +602,28 @@ fn a_changed_parameter_set_file_changes_the_case_hash() {
     assert_eq!(names, ["s.toml", "osc.ssd", "p.ssv", "oscillator.fmu"]);
     assert!(out.lines().all(|l| Path::new(l).is_absolute() && Path::new(l).is_file()), "{out}");
 }
+
+/// Bug: a resumed sweep (or the collecting run after Dask) read the cases' run.json from disk
+/// with serde_json's default float parser, which is not correctly rounded: 1.7231711524345886e-07
+/// came back one ulp off, and summary.csv differed from the one the first run wrote from memory.
+/// serde_json's `float_roundtrip` parses every number back to the f64 that was written.
+#[test]
+fn a_resumed_summary_reads_the_values_back_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    system(dir.path(), 1.0, 0.01);
+    // amplitude = max |x| = x0, reached at t = 0: run.json holds x0 exactly
+    let f = write(dir.path(), "r.toml", &format!("system = \"osc.ssd\"\n{FREE}\"osc1.stiffness\" = 9.8696\n[factors]\n\"osc1.x0\" = [1.7231711524345886e-07, 0.1]\n[criteria]\nonly = [\"amplitude\"]\n"));
+    let out = dir.path().join("out");
+    let (code, _, err) = cosim(&["sweep", f.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, Some(0), "{err}");
+    let first = summary(&out);
+    assert_eq!(first[0]["amplitude value"], "0.00000017231711524345886");
+    let (code, _, err) = cosim(&["sweep", f.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(sweep_json(&out)["run_now"], 0);
+    let again = summary(&out);
+    for (a, b) in first.iter().zip(&again) {
+        assert_eq!(a["amplitude value"], b["amplitude value"]);
+        assert_eq!(a["amplitude margin"], b["amplitude margin"]);
+    }
+}
