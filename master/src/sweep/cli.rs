@@ -53,7 +53,7 @@ pub struct SweepArgs {
     pub files: bool,
     /// Run only every N-th case from the K-th (K/N, K from 0): several processes or machines
     /// sharing one output folder split the cases; a run without --shard afterwards finds them
-    /// done and writes summary.csv (tools/sweep/dask_sweep.py does this on Dask)
+    /// done and writes summary.csv (the Dask runner, python/riser_cosim, gives each task one case)
     #[arg(long, value_parser = parse_shard)]
     pub shard: Option<(usize, usize)>,
 }

@@ -259,7 +259,11 @@ fn venv() -> Result<PathBuf> {
     let py = venv.join("bin").join("python");
     let req = root.join("tests").join("python").join("requirements.txt");
     let stamp = venv.join(".requirements");
-    let wanted = std::fs::read_to_string(&req).with_context(|| format!("reading {}", req.display()))?;
+    // the pinned requirements, and the repository's own package (python/, installed editable:
+    // the sweeps on Dask) by the version of its pyproject.toml
+    let pyproject = root.join("python").join("pyproject.toml");
+    let mut wanted = std::fs::read_to_string(&req).with_context(|| format!("reading {}", req.display()))?;
+    wanted.push_str(&std::fs::read_to_string(&pyproject).with_context(|| format!("reading {}", pyproject.display()))?);
     if py.exists() && std::fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) {
         return Ok(py);
     }
@@ -268,6 +272,8 @@ fn venv() -> Result<PathBuf> {
     run(Command::new(&python).args(["-m", "venv"]).arg(&venv))
         .context("creating the venv failed: install Python 3 with the venv module (Debian: apt-get install python3-venv)")?;
     run(Command::new(&py).args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"]).arg(&req))?;
+    say("installing the package python/riser_cosim into the venv (pip install -e python)");
+    run(Command::new(&py).args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-deps", "-e"]).arg(root.join("python")))?;
     std::fs::write(&stamp, wanted)?;
     Ok(py)
 }

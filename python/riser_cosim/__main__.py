@@ -1,0 +1,5 @@
+import sys
+
+from riser_cosim.sweep import main
+
+sys.exit(main())
