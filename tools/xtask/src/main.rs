@@ -350,6 +350,12 @@ fn figures() -> Result<()> {
             }
         }
     }
+    // the operability diagrams of the example sweep (150 cases: a few minutes on two cores)
+    let out = root.join("out").join("operability");
+    run(Command::new(&cosim).arg("sweep").arg(root.join("examples").join("sweeps").join("operability.toml")).arg("--output").arg(&out).arg("--quiet").current_dir(&root))?;
+    for name in ["operability.png", "envelope.png"] {
+        std::fs::copy(out.join(name), img.join(format!("sweep-{name}")))?;
+    }
     say(&format!("figures copied to {}", img.display()));
     Ok(())
 }
