@@ -119,6 +119,14 @@ def _unpacked(data, digest):
     return home
 
 
+def _remove_bundle(digest):
+    """On a worker, at the end of a sweep: removes the unpacked bundle (and any half-unpacked
+    copy), so that nothing of the sweep is left in the worker's temporary folder."""
+    tmp = Path(tempfile.gettempdir())
+    for p in tmp.glob(f"riser-cosim-bundle-{digest[:16]}*"):
+        shutil.rmtree(p, ignore_errors=True)
+
+
 def run_case(cosim, sweep, output, index, n, case, keep_results=False, retry_failed=False):
     """One Dask task, on a worker with a shared file system: the case `index` of `n` into
     DIR/cases/<case>/. Returns (case, exit code, the last lines of cosim's stderr, None)."""
@@ -195,6 +203,7 @@ def run(sweep, output, *, client=None, scheduler=None, local_workers=2, cosim="c
             own_cluster = LocalCluster(n_workers=local_workers, threads_per_worker=1, processes=True, dashboard_address=None)
             client = own_client = Client(own_cluster)
     failed = []
+    digest = None
     try:
         threads = sum(w["nthreads"] for w in client.scheduler_info()["workers"].values()) or 1
         say(f"{n} cases, {n - len(todo)} done before, {len(todo)} to run on {threads} worker threads "
@@ -228,6 +237,11 @@ def run(sweep, output, *, client=None, scheduler=None, local_workers=2, cosim="c
         say("interrupted: the cases that arrived are recorded; run the same command again to finish the rest")
         return 130
     finally:
+        if digest is not None:
+            try:
+                client.run(_remove_bundle, digest)
+            except Exception as e:  # a worker gone: its machine's temporary folder keeps a copy
+                say(f"could not remove the unpacked files on every worker: {e}")
         if own_client is not None:
             own_client.close()
         if own_cluster is not None:

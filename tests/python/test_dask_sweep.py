@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -86,6 +87,9 @@ def test_uploaded_files_give_the_summary_of_a_shared_file_system(tmp_path, clust
     assert table(out) == local(f, tmp_path / "local")
     sj = json.loads((out / "sweep.json").read_text())
     assert sj["run_now"] == 0 and sj["completed"] == 6, sj
+    # nothing of the sweep is left in the workers' temporary folder
+    left = cluster.run(lambda: [str(p) for p in Path(tempfile.gettempdir()).glob("riser-cosim-bundle-*")])
+    assert not any(left.values()), left
 
 
 def test_a_killed_worker_loses_no_case_and_duplicates_none(tmp_path):
