@@ -53,7 +53,8 @@ pub struct SweepArgs {
     pub files: bool,
     /// Run only every N-th case from the K-th (K/N, K from 0): several processes or machines
     /// sharing one output folder split the cases; a run without --shard afterwards finds them
-    /// done and writes summary.csv (the Dask runner, python/riser_cosim, gives each task one case)
+    /// done and writes summary.csv (the Dask runner, python/riser_cosim, gives each task one case).
+    /// A shard checks the run settings of its own cases only
     #[arg(long, value_parser = parse_shard)]
     pub shard: Option<(usize, usize)>,
 }
@@ -134,7 +135,7 @@ pub fn main(a: &SweepArgs, interrupt: Arc<AtomicBool>) -> Result<Ended, String> 
         return Ok(Ended::Code(EXIT_OK));
     }
     let file = a.sweep.as_ref().ok_or("give a sweep file (TOML) or `plot DIR`")?;
-    let sweep = Sweep::load(file)?;
+    let sweep = Sweep::load_shard(file, a.shard)?;
     let out = a.output.clone().unwrap_or_else(|| {
         let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
         crate::output::default_output_dir(&stem)

@@ -370,6 +370,13 @@ impl Sweep {
     /// run settings resolved as `cosim run` would, before anything runs; the error is one line
     /// naming the file and the key.
     pub fn load(path: &Path) -> Result<Sweep, String> {
+        Sweep::load_shard(path, None)
+    }
+
+    /// Reads and validates a sweep file as [`Sweep::load`], but checks the run settings only of
+    /// the cases in `shard` (K/N: every N-th from the K-th), for a process that runs only those
+    /// (one Dask task per case would otherwise check every case once per case).
+    pub fn load_shard(path: &Path, shard: Option<(usize, usize)>) -> Result<Sweep, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
         let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| format!("{}: {}", path.display(), e.to_string().trim_end().replace('\n', " ")))?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -699,6 +706,9 @@ impl Sweep {
         }
         inputs.dedup();
 
+        // what every case's hash starts from, digested once
+        let base_digest = base_hash(&sys_bytes, &fmus, &referenced);
+
         // expand
         let n_cases = rows.len() * seeds.len().max(1);
         let width = n_cases.to_string().len().max(4);
@@ -732,8 +742,10 @@ impl Sweep {
                     settings.push(Setting { name: name.clone(), target: target.clone(), value });
                 }
                 // the run settings of the case, resolved as `cosim run` resolves them
-                crate::execution::resolve(&sys, &super::run_options(&settings)).map_err(|e| format!("{}: case {id} ({}): {e}", path.display(), describe(&settings)))?;
-                let hash = case_hash(&sys_bytes, &fmus, &referenced, &settings);
+                if shard.is_none_or(|(k, n)| cases.len() % n == k) {
+                    crate::execution::resolve(&sys, &super::run_options(&settings)).map_err(|e| format!("{}: case {id} ({}): {e}", path.display(), describe(&settings)))?;
+                }
+                let hash = case_hash(&base_digest, &settings);
                 cases.push(Case { id, settings, hash });
             }
         }
@@ -749,9 +761,11 @@ pub fn describe(settings: &[Setting]) -> String {
 /// The content hash of a case: SHA-256 over a format tag, the `cosim` version, the system
 /// file's bytes, each FMU's SHA-256 (component order) and the settings sorted by name, each
 /// `name=value` with the value's type.
-fn case_hash(system: &[u8], fmus: &[(PathBuf, String)], referenced: &[String], settings: &[Setting]) -> String {
+/// The SHA-256 of what every case of a sweep shares: the `cosim` version, the system file's
+/// bytes, each FMU's and each referenced file's SHA-256.
+fn base_hash(system: &[u8], fmus: &[(PathBuf, String)], referenced: &[String]) -> [u8; 32] {
     let mut h = Sha256::new();
-    h.update(b"riser-cosim sweep case 1\n");
+    h.update(b"riser-cosim sweep base 1\n");
     h.update(format!("cosim {}\n", env!("CARGO_PKG_VERSION")).as_bytes());
     h.update((system.len() as u64).to_le_bytes());
     h.update(system);
@@ -764,6 +778,15 @@ fn case_hash(system: &[u8], fmus: &[(PathBuf, String)], referenced: &[String], s
         h.update(f.as_bytes());
         h.update(b"\n");
     }
+    h.finalize().into()
+}
+
+/// A case's content hash: the sweep's base hash and the case's settings (sorted by name, with
+/// their types).
+fn case_hash(base: &[u8; 32], settings: &[Setting]) -> String {
+    let mut h = Sha256::new();
+    h.update(b"riser-cosim sweep case 2\n");
+    h.update(base);
     let mut s: Vec<&Setting> = settings.iter().collect();
     s.sort_by(|a, b| a.name.cmp(&b.name));
     for x in s {
