@@ -73,19 +73,32 @@ pub fn selected(globs: &[String], name: &str) -> bool {
     globs.is_empty() || globs.iter().any(|g| glob_match(g.trim(), name))
 }
 
-/// One recorded value.
+/// One recorded value. A text is shared (`Arc`): the recorder hands the same one on while a String
+/// variable keeps its value, instead of a new allocation per row that the writer thread frees.
 pub(crate) enum Cell {
     F(f64),
     I(i32),
-    S(String),
+    S(std::sync::Arc<str>),
 }
 
 /// Rows are handed over in batches: one channel message (and at most one wake-up of the writer)
 /// per `BATCH` rows instead of per row.
 const BATCH: usize = 512;
 
+/// Emptied batches the writer hands back for reuse (more in flight are allocated and dropped).
+const SPARE_BATCHES: usize = 4;
+
+/// Whole rows of one width, cell after cell, in one buffer. The writer thread hands the emptied
+/// buffer back ([`Recorder`]'s spares): a profile of full recording had the stepping thread in
+/// malloc for a Vec per row and the writer in free for it, and the two threads contending for
+/// the allocator's lock (futex wake-ups) on every row.
+pub(crate) struct Rows {
+    pub(crate) cells: Vec<Cell>,
+    pub(crate) width: usize,
+}
+
 enum Msg {
-    Rows(Vec<Vec<Cell>>),
+    Rows(Rows),
     Flush(std::sync::mpsc::SyncSender<std::io::Result<()>>),
 }
 
@@ -109,7 +122,12 @@ pub struct Recorder {
     failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
     last_written: Option<u64>,
     n_steps: u64,
-    pending: Vec<Vec<Cell>>,
+    /// rows not yet sent, `width` cells each
+    pending: Vec<Cell>,
+    width: usize,
+    spares: std::sync::mpsc::Receiver<Vec<Cell>>,
+    /// per column: the text last recorded (String columns)
+    texts: Vec<Option<std::sync::Arc<str>>>,
 }
 
 fn write_cell(w: &mut impl std::io::Write, c: &Cell) -> std::io::Result<()> {
@@ -163,7 +181,8 @@ impl Format {
 
 /// Where the writer thread puts the rows: the CSV file, or a Parquet file ([`parquet::Sink`]).
 trait RowSink: Send + 'static {
-    fn push(&mut self, rows: Vec<Vec<Cell>>) -> std::io::Result<()>;
+    /// Takes the rows' cells, leaving `rows.cells` empty (its capacity is reused).
+    fn push(&mut self, rows: &mut Rows) -> std::io::Result<()>;
     /// Makes what was pushed durable (a CSV flush; a Parquet row group).
     fn flush(&mut self) -> std::io::Result<()>;
     /// Ends the file (a Parquet file writes its footer).
@@ -180,9 +199,9 @@ struct CsvSink {
 }
 
 impl RowSink for CsvSink {
-    fn push(&mut self, rows: Vec<Vec<Cell>>) -> std::io::Result<()> {
+    fn push(&mut self, rows: &mut Rows) -> std::io::Result<()> {
         self.buf.clear();
-        for cells in rows {
+        for cells in rows.cells.chunks(rows.width.max(1)) {
             for (k, c) in cells.iter().enumerate() {
                 if k > 0 {
                     self.buf.push(b',');
@@ -192,6 +211,7 @@ impl RowSink for CsvSink {
             }
             self.buf.push(b'\n');
         }
+        rows.cells.clear();
         self.file.write_all(&self.buf)
     }
     fn flush(&mut self) -> std::io::Result<()> {
@@ -203,7 +223,7 @@ impl RowSink for CsvSink {
 }
 
 impl RowSink for parquet::Sink {
-    fn push(&mut self, rows: Vec<Vec<Cell>>) -> std::io::Result<()> {
+    fn push(&mut self, rows: &mut Rows) -> std::io::Result<()> {
         parquet::Sink::push(self, rows)
     }
     fn flush(&mut self) -> std::io::Result<()> {
@@ -214,19 +234,28 @@ impl RowSink for parquet::Sink {
     }
 }
 
-/// The writer thread: hands each batch of rows to `sink` and answers flushes; a failed write is
-/// remembered in `failed` so that the stepping stops, and later rows are dropped.
-fn writer_thread(mut sink: impl RowSink, rx: std::sync::mpsc::Receiver<Msg>, failed: std::sync::Arc<std::sync::atomic::AtomicBool>) -> std::io::Result<()> {
+/// The writer thread: hands each batch of rows to `sink` (and the emptied buffer back to the
+/// recorder through `spares`) and answers flushes; a failed write is remembered in `failed` so
+/// that the stepping stops, and later rows are dropped.
+fn writer_thread(
+    mut sink: impl RowSink,
+    rx: std::sync::mpsc::Receiver<Msg>,
+    spares: std::sync::mpsc::SyncSender<Vec<Cell>>,
+    failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+) -> std::io::Result<()> {
     let mut result = Ok(());
     for msg in rx {
         match msg {
-            Msg::Rows(rows) => {
+            Msg::Rows(mut rows) => {
                 if result.is_ok() {
-                    result = sink.push(rows);
+                    result = sink.push(&mut rows);
                     if result.is_err() {
                         failed.store(true, std::sync::atomic::Ordering::Release);
                     }
                 }
+                rows.cells.clear();
+                // a full spare queue drops the buffer (here, on the writer's side)
+                let _ = spares.try_send(rows.cells);
             }
             Msg::Flush(ack) => {
                 let r = match &result {
@@ -253,28 +282,31 @@ impl Recorder {
     pub fn create_as(path: &Path, format: Format, units: &[String], columns: Vec<Column>, every: u64, iterations_column: bool, n_steps: u64, watch: &mut Watch) -> std::io::Result<Recorder> {
         let f = std::fs::File::create(path)?;
         let (tx, rx) = std::sync::mpsc::sync_channel::<Msg>(4096);
+        let (spares_tx, spares) = std::sync::mpsc::sync_channel::<Vec<Cell>>(SPARE_BATCHES);
         let failed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let failed2 = failed.clone();
+        let width = columns.len() + 1 + iterations_column as usize;
         let writer = match format {
             Format::Csv => {
                 let sink = CsvSink { file: f, buf: Vec::with_capacity(1 << 20) };
-                let w = std::thread::Builder::new().name("results.csv".into()).spawn(move || writer_thread(sink, rx, failed2))?;
-                let mut header = vec![Cell::S("time".to_string())];
-                header.extend(columns.iter().map(|c| Cell::S(c.header.clone())));
+                let w = std::thread::Builder::new().name("results.csv".into()).spawn(move || writer_thread(sink, rx, spares_tx, failed2))?;
+                let mut header = vec![Cell::S("time".into())];
+                header.extend(columns.iter().map(|c| Cell::S(c.header.as_str().into())));
                 if iterations_column {
                     header.push(Cell::S("cosim.iterations".into()));
                 }
-                tx.send(Msg::Rows(vec![header])).map_err(|_| std::io::Error::other("the results writer stopped"))?;
+                tx.send(Msg::Rows(Rows { cells: header, width })).map_err(|_| std::io::Error::other("the results writer stopped"))?;
                 w
             }
             Format::Parquet => {
                 let sink = parquet::Sink::create(f, &parquet::Layout::new(&columns, units, iterations_column))?;
-                std::thread::Builder::new().name("results.parquet".into()).spawn(move || writer_thread(sink, rx, failed2))?
+                std::thread::Builder::new().name("results.parquet".into()).spawn(move || writer_thread(sink, rx, spares_tx, failed2))?
             }
         };
         // read on the recorded points only
         watch.sample_every(every);
         let handles = columns.iter().map(|c| watch.add_sampled(VarRef { slave: c.slave, vr: c.vr }, c.ty)).collect();
+        let n_columns = columns.len();
         Ok(Recorder {
             tx: Some(tx),
             writer: Some(writer),
@@ -286,7 +318,10 @@ impl Recorder {
             failed,
             last_written: None,
             n_steps,
-            pending: Vec::with_capacity(BATCH),
+            pending: Vec::new(),
+            width,
+            spares,
+            texts: vec![None; n_columns],
         })
     }
 
@@ -309,20 +344,29 @@ impl Recorder {
         if self.last_written == Some(info.step_index) {
             return Ok(());
         }
-        let n = self.columns.len();
-        let mut row: Vec<Cell> = Vec::with_capacity(n + 2);
+        if self.pending.capacity() == 0 {
+            self.pending = self.spares.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH * self.width));
+        }
+        let row = &mut self.pending;
         row.push(Cell::F(info.time));
-        row.extend(self.handles.iter().map(|&h| match h.var_type() {
+        let texts = &mut self.texts;
+        row.extend(self.handles.iter().enumerate().map(|(k, &h)| match h.var_type() {
             VarType::Real => Cell::F(obs.real(h)),
             VarType::Integer => Cell::I(obs.integer(h)),
             VarType::Boolean => Cell::I(obs.boolean(h) as i32),
-            VarType::String => Cell::S(obs.string(h).to_string()),
+            VarType::String => {
+                let v = obs.string(h);
+                let t = &mut texts[k];
+                if t.as_deref() != Some(v) {
+                    *t = Some(v.into());
+                }
+                Cell::S(t.clone().unwrap_or_default())
+            }
         }));
         if self.iterations_column {
             row.push(Cell::I(info.iterations as i32));
         }
-        self.pending.push(row);
-        if self.pending.len() >= BATCH {
+        if self.pending.len() >= BATCH * self.width {
             self.send_pending()?;
         }
         self.rows += 1;
@@ -335,8 +379,9 @@ impl Recorder {
             return Ok(());
         }
         let tx = self.tx.as_ref().ok_or("the results file is already closed")?;
-        let rows = std::mem::replace(&mut self.pending, Vec::with_capacity(BATCH));
-        tx.send(Msg::Rows(rows)).map_err(|_| "the results writer stopped (disk full or file removed?)".to_string())
+        // the next row takes a spare buffer (or a new one)
+        let cells = std::mem::take(&mut self.pending);
+        tx.send(Msg::Rows(Rows { cells, width: self.width })).map_err(|_| "the results writer stopped (disk full or file removed?)".to_string())
     }
 
     /// Writes everything recorded so far to disk (waits for the writer thread).

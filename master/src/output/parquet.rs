@@ -9,7 +9,7 @@
 //! ends, fails or is interrupted (Ctrl-C) closes it properly; a run killed outright (SIGKILL,
 //! power loss) leaves a file no reader opens. The CSV stays the default for that reason.
 
-use super::{Cell, Column};
+use super::{Cell, Column, Rows};
 use crate::algorithm::VarType;
 use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int32Type};
@@ -104,7 +104,17 @@ impl Sink {
         let schema = Arc::new(Type::group_type_builder("results").with_fields(fields).build().map_err(perr)?);
         let units: serde_json::Map<String, serde_json::Value> =
             layout.names.iter().zip(&layout.units).map(|(n, u)| (n.clone(), serde_json::Value::String(u.clone()))).collect();
-        let props = WriterProperties::builder()
+        // No dictionary for the DOUBLE columns: a simulated signal has few repeated values, so the
+        // encoder fills its hash table only to fall back to plain encoding (a profile of full
+        // recording had the dictionary's put and rehash at two thirds of the writer thread's
+        // own samples).
+        let mut props = WriterProperties::builder();
+        for (name, ty) in layout.names.iter().zip(&layout.types) {
+            if *ty == VarType::Real {
+                props = props.set_column_dictionary_enabled(parquet::schema::types::ColumnPath::from(name.as_str()), false);
+            }
+        }
+        let props = props
             .set_compression(Compression::SNAPPY)
             .set_created_by(format!("cosim {}", env!("CARGO_PKG_VERSION")))
             .set_key_value_metadata(Some(vec![KeyValue::new(UNITS_KEY.to_string(), serde_json::Value::Object(units).to_string())]))
@@ -123,18 +133,21 @@ impl Sink {
         Ok(Sink { writer: Some(writer), bufs })
     }
 
-    /// Buffers whole rows; writes a row group once [`ROW_GROUP`] rows are buffered.
-    pub(crate) fn push(&mut self, rows: Vec<Vec<Cell>>) -> std::io::Result<()> {
-        for row in rows {
-            if row.len() != self.bufs.len() {
-                return Err(std::io::Error::other(format!("a row of {} cells for {} columns", row.len(), self.bufs.len())));
-            }
-            for (b, c) in self.bufs.iter_mut().zip(row) {
+    /// Buffers whole rows (taking the cells, `rows.cells` is left empty); writes a row group
+    /// once [`ROW_GROUP`] rows are buffered.
+    pub(crate) fn push(&mut self, rows: &mut Rows) -> std::io::Result<()> {
+        if rows.width != self.bufs.len() || rows.cells.len() % rows.width.max(1) != 0 {
+            return Err(std::io::Error::other(format!("rows of {} cells for {} columns", rows.width, self.bufs.len())));
+        }
+        let n = self.bufs.len();
+        let mut cells = rows.cells.drain(..);
+        while cells.len() > 0 {
+            for (b, c) in self.bufs.iter_mut().zip(cells.by_ref().take(n)) {
                 match (b, c) {
                     (Buf::F(v), Cell::F(x)) => v.push(x),
                     (Buf::I(v), Cell::I(x)) => v.push(x),
                     (Buf::B(v), Cell::I(x)) => v.push(x != 0),
-                    (Buf::S(v), Cell::S(s)) => v.push(ByteArray::from(s.into_bytes())),
+                    (Buf::S(v), Cell::S(s)) => v.push(ByteArray::from(s.as_bytes().to_vec())),
                     (Buf::F(v), Cell::I(x)) => v.push(x as f64),
                     _ => return Err(std::io::Error::other("a cell of the wrong type")),
                 }
@@ -200,24 +213,20 @@ pub fn write_table(path: &std::path::Path, headers: &[String], rows: &[Vec<Strin
     let layout = Layout { names: headers.to_vec(), types: types.clone(), units: vec![String::new(); headers.len()] };
     let file = std::fs::File::create(path)?;
     let mut sink = Sink::create(file, &layout)?;
-    let cells: Vec<Vec<Cell>> = rows
+    let cells: Vec<Cell> = rows
         .iter()
-        .map(|r| {
-            types
-                .iter()
-                .enumerate()
-                .map(|(k, t)| {
-                    let c = r.get(k).cloned().unwrap_or_default();
-                    match t {
-                        VarType::Real => Cell::F(c.parse().unwrap_or(f64::NAN)),
-                        VarType::Boolean => Cell::I((c == "true") as i32),
-                        _ => Cell::S(c),
-                    }
-                })
-                .collect()
+        .flat_map(|r| {
+            types.iter().enumerate().map(move |(k, t)| {
+                let c = r.get(k).cloned().unwrap_or_default();
+                match t {
+                    VarType::Real => Cell::F(c.parse().unwrap_or(f64::NAN)),
+                    VarType::Boolean => Cell::I((c == "true") as i32),
+                    _ => Cell::S(c.into()),
+                }
+            })
         })
         .collect();
-    sink.push(cells)?;
+    sink.push(&mut Rows { cells, width: types.len() })?;
     sink.close()
 }
 
@@ -293,8 +302,10 @@ mod tests {
         };
         let mut sink = Sink::create(std::fs::File::create(&p).unwrap(), &layout).unwrap();
         let n = ROW_GROUP + 10;
-        let rows: Vec<Vec<Cell>> = (0..n).map(|k| vec![Cell::F(k as f64 * 1e-3), Cell::F((k as f64).sin()), Cell::I(k as i32), Cell::I((k % 2) as i32)]).collect();
-        sink.push(rows).unwrap();
+        let cells: Vec<Cell> = (0..n).flat_map(|k| [Cell::F(k as f64 * 1e-3), Cell::F((k as f64).sin()), Cell::I(k as i32), Cell::I((k % 2) as i32)]).collect();
+        let mut rows = Rows { cells, width: 4 };
+        sink.push(&mut rows).unwrap();
+        assert!(rows.cells.is_empty(), "the sink takes the cells");
         sink.close().unwrap();
         let (h, cols, units) = read(&p).unwrap();
         assert_eq!(h, layout.names);
