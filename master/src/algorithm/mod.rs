@@ -397,6 +397,10 @@ pub struct RunStats {
     pub iterations_mean: f64,
     pub steps_not_converged: u64,
     pub wall_seconds: f64,
+    /// CPU time of the thread that ran the loop, over the same span as `wall_seconds` (Linux; None
+    /// elsewhere): unlike the wall time it leaves out the time the thread waited for a core, so
+    /// it measures the loop's cost on a machine shared with other work (docs/benchmarks.md).
+    pub loop_cpu_seconds: Option<f64>,
     /// Time spent in observers (result recording).
     pub observer_seconds: f64,
     /// Wall time minus time inside slave calls and observers: the master's own overhead.
@@ -629,6 +633,11 @@ impl History {
         }
     }
 
+    /// The newest known value (0 before the first point, as the fit of no points).
+    fn newest(&self) -> f64 {
+        if self.len == 0 { 0.0 } else { self.points[self.len - 1].1 }
+    }
+
     /// Polynomial of degree ≤ `order` through the newest known points, optionally with an extra
     /// newest point (t_n+1 value known or guessed).
     fn polynomial(&self, order: u32, t_n: f64, extra: Option<(f64, f64)>) -> [f64; 3] {
@@ -758,6 +767,7 @@ impl Coupling {
 
     fn run_any(&mut self, cfg: &RunConfig, watch: &Watch, mut observer: ObserverFn<'_>) -> (RunStats, Result<(), RunError>) {
         let wall0 = Instant::now();
+        let cpu0 = thread_cpu_seconds();
         let mut observer_time = Duration::ZERO;
         let links = self.links.clone();
         let mut timed = Timed::new(&mut self.slaves);
@@ -766,6 +776,7 @@ impl Coupling {
         let result = run_inner(cfg, &links, &mut timed, watch, &mut observer, &mut observer_time, &mut stats, &mut iterations);
         stats.slaves = timed.stats.clone();
         stats.wall_seconds = wall0.elapsed().as_secs_f64();
+        stats.loop_cpu_seconds = cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
         stats.observer_seconds = observer_time.as_secs_f64();
         stats.master_overhead_seconds =
             (stats.wall_seconds - timed.total_call_seconds() - stats.observer_seconds).max(0.0);
@@ -775,6 +786,21 @@ impl Coupling {
             if iterations.is_empty() { 0.0 } else { stats.iterations_total as f64 / iterations.len() as f64 };
         (stats, result)
     }
+}
+
+/// CPU time consumed so far by the calling thread (CLOCK_THREAD_CPUTIME_ID), in seconds.
+#[cfg(target_os = "linux")]
+pub fn thread_cpu_seconds() -> Option<f64> {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec into a valid, exclusively borrowed struct.
+    let r = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (r == 0).then(|| ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
+}
+
+/// CPU time of the calling thread: not measured on this platform.
+#[cfg(not(target_os = "linux"))]
+pub fn thread_cpu_seconds() -> Option<f64> {
+    None
 }
 
 /// One entry of an [`InputGroup`]: the source whose polynomial feeds the input, and whether
@@ -896,20 +922,35 @@ fn apply_inputs(
         match op {
             InputOp::Real(g) => {
                 let d = g.deriv_order;
-                for (j, e) in g.entries.iter().enumerate() {
-                    let extra = match newest {
-                        Some((t, v)) if e.newest => Some((t, v[e.source])),
-                        _ => None,
-                    };
-                    let c = hist[e.source].polynomial(order, t_n, extra);
-                    if d == 0 {
-                        // zero-order hold: the polynomial's mean over [t_n, t_n + h]
-                        g.values[j] = c[0] + c[1] * h / 2.0 + c[2] * h * h / 3.0;
-                    } else {
-                        g.values[j] = c[0];
-                        g.der_values[j * d] = c[1];
-                        if d >= 2 {
-                            g.der_values[j * d + 1] = 2.0 * c[2];
+                if order == 0 {
+                    // zero-order hold of the newest known value: the general path below fits the
+                    // polynomial [y, 0, 0] and takes its mean y + 0·h/2 + 0·h²/3, which is y + 0.0
+                    // in floating point (h > 0); written out here for the cost (a profile of
+                    // the Reference-FMU benchmark had this loop at an eighth of the master's
+                    // samples), with the same result bit for bit (-0.0 becomes +0.0 both ways)
+                    for (j, e) in g.entries.iter().enumerate() {
+                        let y = match newest {
+                            Some((_, v)) if e.newest => v[e.source],
+                            _ => hist[e.source].newest(),
+                        };
+                        g.values[j] = y + 0.0;
+                    }
+                } else {
+                    for (j, e) in g.entries.iter().enumerate() {
+                        let extra = match newest {
+                            Some((t, v)) if e.newest => Some((t, v[e.source])),
+                            _ => None,
+                        };
+                        let c = hist[e.source].polynomial(order, t_n, extra);
+                        if d == 0 {
+                            // zero-order hold: the polynomial's mean over [t_n, t_n + h]
+                            g.values[j] = c[0] + c[1] * h / 2.0 + c[2] * h * h / 3.0;
+                        } else {
+                            g.values[j] = c[0];
+                            g.der_values[j * d] = c[1];
+                            if d >= 2 {
+                                g.der_values[j * d + 1] = 2.0 * c[2];
+                            }
                         }
                     }
                 }
