@@ -563,6 +563,11 @@ fn shipped_examples_print_no_warning() {
         if f.file_name().unwrap() == "bench-oscillators.ssd" {
             continue;
         }
+        // the Reference-FMU benchmark needs the Reference FMUs, which a user builds (docs/benchmarks.md)
+        if f.file_name().unwrap() == "bench-reference-fmus.ssd" && !root.join("target/reference-fmus/Feedthrough.fmu").is_file() {
+            eprintln!("{}: the Reference FMUs are not in target/reference-fmus: skipped", f.display());
+            continue;
+        }
         let (ok, stdout, err) = cosim(&["check", f.to_str().unwrap(), "--stop", "1"]);
         assert!(ok, "{}: {err}", f.display());
         assert!(!stdout.contains("warning") && !err.contains("warning"), "{}: {stdout}{err}", f.display());
