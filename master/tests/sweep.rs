@@ -627,3 +627,41 @@ fn a_resumed_summary_reads_the_values_back_bit_for_bit() {
         assert_eq!(a["amplitude margin"], b["amplitude margin"]);
     }
 }
+
+/// `--serve` (the Dask runner's worker process): case indices in, one JSON line out per case;
+/// a recorded case is not run again, a bad index is answered, and the records are those of a
+/// local sweep.
+#[test]
+fn serve_runs_the_cases_it_is_given_and_answers_each() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    system(dir.path(), 1.0, 0.01);
+    let f = write(dir.path(), "s.toml", &format!("system = \"osc.ssd\"\n{FREE}\"osc1.stiffness\" = 9.8696\n[factors]\n\"osc1.x0\" = [0.5, 2.0, 1.5]\n[criteria]\nonly = [\"amplitude\"]\nlimits = {{ amplitude = 1 }}\n"));
+    let out = dir.path().join("served");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["sweep", f.to_str().unwrap(), "--output", out.to_str().unwrap(), "--serve", "--quiet"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(b"2\n0\n2\n7\n").unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let replies: Vec<serde_json::Value> = String::from_utf8(o.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(replies.len(), 4);
+    assert_eq!((replies[0]["case"].as_str(), replies[0]["code"].as_i64(), replies[0]["ran"].as_bool()), (Some("0003"), Some(0), Some(true)));
+    assert_eq!((replies[1]["case"].as_str(), replies[1]["ran"].as_bool()), (Some("0001"), Some(true)));
+    assert_eq!((replies[2]["case"].as_str(), replies[2]["ran"].as_bool()), (Some("0003"), Some(false)), "recorded: not run again");
+    assert_eq!(replies[3]["code"], 1);
+    assert!(replies[3]["message"].as_str().unwrap().contains("not a case index (0 to 2)"));
+    assert!(!out.join("cases").join("0002").exists());
+    // the served records are those a local sweep writes: the collecting run runs only case 2
+    let (code, _, err) = cosim(&["sweep", f.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(sweep_json(&out)["run_now"], 1);
+    let local = dir.path().join("local");
+    let (code, _, err) = cosim(&["sweep", f.to_str().unwrap(), "--output", local.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, Some(0), "{err}");
+    let strip = |rows: Vec<std::collections::HashMap<String, String>>| rows.into_iter().map(|mut r| { r.remove("wall_s"); r }).collect::<Vec<_>>();
+    assert_eq!(strip(summary(&out)), strip(summary(&local)));
+}

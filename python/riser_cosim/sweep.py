@@ -3,9 +3,11 @@
     riser-cosim-sweep SWEEP.toml --output DIR [--scheduler tcp://host:8786] [--upload]
                       [--cosim PATH] [--local-workers 2] [--keep results] [--retry-failed]
 
-Each task runs the case on a worker with the same case runner `cosim sweep` uses locally
-(`cosim sweep SWEEP --shard K/N`, where K is the case's index and N the number of cases), so a
-case is computed by one implementation wherever it runs. The client skips the cases that DIR
+Each task runs the case on a worker with the same case runner `cosim sweep` uses locally: one
+`cosim sweep SWEEP --serve` process per worker thread, kept between tasks, runs the cases it is
+given by index (the FMUs unpacked and loaded once per worker, as in a local sweep); if it dies,
+the case runs in a process of its own (`cosim sweep SWEEP --shard K/N`, K the case's index, N the
+number of cases). A case is computed by one implementation wherever it runs. The client skips the cases that DIR
 already holds complete (the same content hash), writes each case's record as it arrives, and at
 the end runs `cosim sweep SWEEP --output DIR` here, which finds every case done and writes
 summary.csv, summary.parquet, the operability diagrams and sweep.json: the summary is that of a
@@ -36,6 +38,7 @@ import subprocess
 import sys
 import tarfile
 import tempfile
+import threading
 from pathlib import Path
 
 EXIT_ERROR = 1
@@ -120,23 +123,84 @@ def _unpacked(data, digest):
 
 
 def _remove_bundle(digest):
-    """On a worker, at the end of a sweep: removes the unpacked bundle (and any half-unpacked
-    copy), so that nothing of the sweep is left in the worker's temporary folder."""
+    """On a worker, at the end of a sweep: ends its serving processes of the bundle and removes
+    the unpacked bundle (and any half-unpacked copy), so that nothing of the sweep is left in the
+    worker's temporary folder."""
+    _stop_servers(f"riser-cosim-bundle-{digest[:16]}")
     tmp = Path(tempfile.gettempdir())
     for p in tmp.glob(f"riser-cosim-bundle-{digest[:16]}*"):
         shutil.rmtree(p, ignore_errors=True)
 
 
-def run_case(cosim, sweep, output, index, n, case, keep_results=False, retry_failed=False):
-    """One Dask task, on a worker with a shared file system: the case `index` of `n` into
-    DIR/cases/<case>/. Returns (case, exit code, the last lines of cosim's stderr, None)."""
-    cmd = [cosim, "sweep", sweep, "--output", output, "--shard", f"{index}/{n}", "--jobs", "1", "--quiet"]
+# On a worker: one `cosim sweep --serve` process per (worker thread, command), kept between tasks,
+# so that the process start and the loading of the FMUs are paid once per worker, not per case.
+_servers = {}
+_servers_lock = threading.Lock()
+
+
+def _served(cmd, index):
+    """Runs case `index` through this worker thread's `cosim sweep --serve` process for `cmd`
+    (started on first use, started again if it died). Returns its reply, or None when the
+    process fails (the caller then runs the case in a process of its own)."""
+    key = (threading.get_ident(), tuple(cmd))
+    with _servers_lock:
+        p = _servers.get(key)
+    for attempt in range(2):
+        if p is None or p.poll() is not None:
+            p = subprocess.Popen(cmd + ["--serve"], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                 text=True, bufsize=1)
+            with _servers_lock:
+                _servers[key] = p
+        try:
+            p.stdin.write(f"{index}\n")
+            p.stdin.flush()
+            line = p.stdout.readline()
+            if line:
+                return json.loads(line)
+        except (OSError, ValueError):
+            pass
+        p.kill()
+        p = None
+    return None
+
+
+def _case_cmd(cosim, sweep, output, keep_results, retry_failed):
+    cmd = [cosim, "sweep", sweep, "--output", output, "--jobs", "1", "--quiet"]
     if keep_results:
         cmd += ["--keep", "results"]
     if retry_failed:
         cmd.append("--retry-failed")
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    return case, r.returncode, "\n".join(r.stderr.strip().splitlines()[-5:]), None
+    return cmd
+
+
+def _run_one(cmd, index, n):
+    """The case `index` of `n`: through the worker's serving process, else in a process of its
+    own (`--shard index/n`). Returns (exit code, message)."""
+    reply = _served(cmd, index)
+    if reply is not None:
+        return reply["code"], reply.get("message") or ""
+    r = subprocess.run(cmd + ["--shard", f"{index}/{n}"], capture_output=True, text=True)
+    return r.returncode, "\n".join(r.stderr.strip().splitlines()[-5:])
+
+
+def _stop_servers(containing=""):
+    """Ends this worker's serving processes (those whose command mentions `containing`)."""
+    with _servers_lock:
+        keys = [k for k in _servers if any(containing in a for a in k[1])]
+        procs = [_servers.pop(k) for k in keys]
+    for p in procs:
+        try:
+            p.stdin.close()
+            p.wait(timeout=30)
+        except Exception:
+            p.kill()
+
+
+def run_case(cosim, sweep, output, index, n, case, keep_results=False, retry_failed=False):
+    """One Dask task, on a worker with a shared file system: the case `index` of `n` into
+    DIR/cases/<case>/. Returns (case, exit code, message, None)."""
+    code, message = _run_one(_case_cmd(cosim, sweep, output, keep_results, retry_failed), index, n)
+    return case, code, message, None
 
 
 def run_case_uploaded(data, digest, sweep_rel, index, n, case, keep_results=False):
@@ -144,22 +208,20 @@ def run_case_uploaded(data, digest, sweep_rel, index, n, case, keep_results=Fals
     runs the case into a folder of its own, and returns its files: (case, exit code, stderr
     tail, {name: bytes})."""
     home = _unpacked(data, digest)
-    out = Path(tempfile.mkdtemp(prefix="riser-cosim-case-", dir=home))
-    try:
-        cmd = [str(home / "bin" / "cosim"), "sweep", str(home / sweep_rel), "--output", str(out), "--shard", f"{index}/{n}",
-               "--jobs", "1", "--quiet"]
-        if keep_results:
-            cmd += ["--keep", "results"]
-        r = subprocess.run(cmd, capture_output=True, text=True)
-        files = {}
-        d = out / "cases" / case
-        if d.is_dir():
-            for p in sorted(d.iterdir()):
-                if p.is_file():
-                    files[p.name] = p.read_bytes()
-        return case, r.returncode, "\n".join(r.stderr.strip().splitlines()[-5:]), files
-    finally:
-        shutil.rmtree(out, ignore_errors=True)
+    # one output folder per worker thread (its serving process writes there); each case's folder
+    # is sent back and removed, so a case always runs afresh here
+    out = home / f"out-{os.getpid()}-{threading.get_ident()}"
+    d = out / "cases" / case
+    shutil.rmtree(d, ignore_errors=True)
+    cmd = _case_cmd(str(home / "bin" / "cosim"), str(home / sweep_rel), str(out), keep_results, False)
+    code, message = _run_one(cmd, index, n)
+    files = {}
+    if d.is_dir():
+        for p in sorted(d.iterdir()):
+            if p.is_file():
+                files[p.name] = p.read_bytes()
+    shutil.rmtree(d, ignore_errors=True)
+    return case, code, message, files
 
 
 def _write_case(output, case, files):
@@ -237,6 +299,11 @@ def run(sweep, output, *, client=None, scheduler=None, local_workers=2, cosim="c
         say("interrupted: the cases that arrived are recorded; run the same command again to finish the rest")
         return 130
     finally:
+        if todo and digest is None:
+            try:
+                client.run(_stop_servers, sweep)
+            except Exception as e:  # a worker gone: its serving processes end with it
+                say(f"could not stop the serving processes on every worker: {e}")
         if digest is not None:
             try:
                 client.run(_remove_bundle, digest)

@@ -51,6 +51,11 @@ pub struct SweepArgs {
     /// what a runner copies to a machine that does not share this file system
     #[arg(long, conflicts_with = "list")]
     pub files: bool,
+    /// For runners that keep one process per worker: read case indices (from 0), one a line, on
+    /// standard input, run each case not recorded yet (the FMUs loaded once for all), and answer
+    /// each with one JSON line on standard output; end at the end of the input
+    #[arg(long, conflicts_with_all = ["list", "files", "shard"])]
+    pub serve: bool,
     /// Run only every N-th case from the K-th (K/N, K from 0): several processes or machines
     /// sharing one output folder split the cases; a run without --shard afterwards finds them
     /// done and writes summary.csv (the Dask runner, python/riser_cosim, gives each task one case).
@@ -140,6 +145,12 @@ pub fn main(a: &SweepArgs, interrupt: Arc<AtomicBool>) -> Result<Ended, String> 
         let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
         crate::output::default_output_dir(&stem)
     });
+    if a.serve {
+        let stdin = std::io::stdin();
+        super::run::serve(&sweep, &out, a.keep == Some(Keep::Results), a.retry_failed, stdin.lock(), std::io::stdout().lock(), &interrupt)
+            .map_err(|e| format!("cosim sweep --serve: {e}"))?;
+        return Ok(if interrupt.load(std::sync::atomic::Ordering::SeqCst) { Ended::Interrupted } else { Ended::Code(EXIT_OK) });
+    }
     if a.files {
         for f in &sweep.inputs {
             let f = std::fs::canonicalize(f).or_else(|_| std::path::absolute(f)).unwrap_or_else(|_| f.clone());

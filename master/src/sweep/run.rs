@@ -187,6 +187,46 @@ fn run_case(sweep: &Sweep, case: &Case, out: &Path, keep_results: bool) -> serde
     json
 }
 
+/// `cosim sweep --serve`: reads case indices (0-based, one a line) from `input` and runs each
+/// case that is not recorded yet into `out`, on this thread with the FMU cache enabled (the FMUs
+/// are unpacked and loaded once for all the cases), and writes one JSON line a case to `output`:
+/// `{"index", "case", "status", "message", "code", "ran"}` (`code` as `cosim sweep --shard` would
+/// exit for that case alone: 0 ok or terminated, 2 recorded but not ok, 1 not recorded). Ends at
+/// the end of `input` or when `interrupt` is set. A runner that keeps one process per worker
+/// (python/riser_cosim) pays the start of a process and the loading of the FMUs once, not per case.
+pub fn serve(sweep: &Sweep, out: &Path, keep_results: bool, retry_failed: bool, input: impl std::io::BufRead, mut output: impl std::io::Write, interrupt: &AtomicBool) -> std::io::Result<()> {
+    std::fs::create_dir_all(out.join("cases"))?;
+    let _cache = crate::import::cache::enable();
+    for line in input.lines() {
+        let line = line?;
+        let text = line.trim();
+        if text.is_empty() {
+            continue;
+        }
+        let reply = match text.parse::<usize>().ok().filter(|&k| k < sweep.cases.len()) {
+            None => serde_json::json!({"index": text, "case": null, "status": "", "message": format!("'{text}' is not a case index (0 to {})", sweep.cases.len().saturating_sub(1)), "code": 1, "ran": false}),
+            Some(k) => {
+                let c = &sweep.cases[k];
+                let (j, ran) = match recorded(&case_dir(out, c), &c.hash) {
+                    Some(j) if !(retry_failed && j["sweep_case"]["status"] == "failed") => (j, false),
+                    _ => (run_case(sweep, c, out, keep_results), true),
+                };
+                let sc = &j["sweep_case"];
+                let status = sc["status"].as_str().unwrap_or("failed");
+                let written = recorded(&case_dir(out, c), &c.hash).is_some();
+                let code = if !written { 1 } else if status == "ok" || status == "terminated" { 0 } else { 2 };
+                serde_json::json!({"index": k, "case": c.id, "status": status, "message": sc["message"], "code": code, "ran": ran})
+            }
+        };
+        writeln!(output, "{reply}")?;
+        output.flush()?;
+        if interrupt.load(Ordering::SeqCst) {
+            break;
+        }
+    }
+    Ok(())
+}
+
 /// The summary's header.
 pub fn header(sweep: &Sweep) -> Vec<String> {
     let mut h = vec!["case".to_string()];
