@@ -376,7 +376,7 @@ fn sweep_plot_draws_panels_the_governing_criterion_and_the_envelope() {
         dir.path(),
         "p.toml",
         &format!(
-            "system = \"osc.ssd\"\n{FREE}\n[factors]\n\"osc1.x0\" = [0.25, 0.5, 1.5, 2.0]\n\"osc1.stiffness\" = [4.0, 9.0]\n\"scheme\" = [\"jacobi\", \"gauss-seidel\"]\n[criteria]\nonly = [\"amplitude\"]\nlimits = {{ amplitude = 1 }}\n[operability]\nx = \"osc1.stiffness\"\ny = \"osc1.x0\"\npanel = \"scheme\"\n"
+            "system = \"osc.ssd\"\n{FREE}\n[factors]\n\"osc1.x0\" = [0.25, 0.5, 1.5, 2.0]\n\"osc1.stiffness\" = [4.0, 9.0]\n\"scheme\" = [\"jacobi\", \"gauss-seidel\"]\n[criteria]\nonly = [\"amplitude\"]\nlimits = {{ amplitude = 1 }}\n[operability]\nx = \"osc1.stiffness\"\ny = \"osc1.x0\"\npanel = \"scheme\"\nlabels = {{ scheme = {{ jacobi = \"parallel exchange\" }} }}\n"
         ),
     );
     let out = dir.path().join("out");
@@ -405,6 +405,10 @@ fn sweep_plot_draws_panels_the_governing_criterion_and_the_envelope() {
         let b = std::fs::read(out.join(png)).unwrap();
         assert_eq!(&b[1..4], b"PNG", "{png}");
     }
+    // the labels name the panels
+    let (code, table, err) = cosim(&["sweep", "plot", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(table.contains("scheme = jacobi (parallel exchange):\n") && table.contains("scheme = gauss-seidel:\n"), "{table}");
     // again with other axes, into another folder: scheme along x is not a number, so no envelope
     let other = dir.path().join("other");
     let (code, table, err) = cosim(&["sweep", "plot", out.to_str().unwrap(), "--x", "scheme", "--y", "osc1.x0", "--panel", "", "--output", other.to_str().unwrap()]);
@@ -451,6 +455,7 @@ fn a_bad_sweep_file_is_refused_before_any_run() {
         ("seeds-count", "[seeds]\nvariable = \"osc1.mode\"\ncount = 0\n", "seeds.count: 0 is not a positive integer"),
         ("run-settings", "[factors]\nstop = [1.0, -1.0]\n", "case 0002 (stop = -1.0)"),
         ("operability", "[factors]\n\"osc1.x0\" = [1.0]\n[operability]\nx = \"osc1.v0\"\n", "operability.x"),
+        ("label", "[factors]\n\"osc1.x0\" = [1.0]\n[operability]\nx = \"osc1.x0\"\nlabels = { \"osc1.x0\" = { 2 = \"two\" } }\n", "'2' is not a value 'osc1.x0' takes (its values: 1.0)"),
         ("syntax", "[factors\n", "TOML parse error"),
         ("no-system", "", "system: missing"),
     ] {

@@ -42,6 +42,18 @@ pub struct Layout {
     pub panel: Option<String>,
     pub units: BTreeMap<String, String>,
     pub criteria: Vec<CritMeta>,
+    /// Names for values: setting → value text → label (`operability.labels`).
+    pub labels: BTreeMap<String, BTreeMap<String, String>>,
+}
+
+impl Layout {
+    /// A value as the diagram shows it: with its label, if it has one.
+    fn shown(&self, setting: &str, value: &str) -> String {
+        match self.labels.get(setting).and_then(|m| m.get(value)) {
+            Some(l) => format!("{value} ({l})"),
+            None => value.to_string(),
+        }
+    }
 }
 
 /// One cell: the cases at one (x, y, panel).
@@ -106,7 +118,11 @@ pub fn layout(dir: &Path, x: Option<&str>, y: Option<&str>, panel: Option<&str>)
                 .collect()
         })
         .unwrap_or_default();
-    Ok(Layout { x, y, panel, units, criteria })
+    let labels = op["labels"]
+        .as_object()
+        .map(|m| m.iter().map(|(k, v)| (k.clone(), v.as_object().map(|o| o.iter().map(|(a, b)| (a.clone(), b.as_str().unwrap_or("").to_string())).collect()).unwrap_or_default())).collect())
+        .unwrap_or_default();
+    Ok(Layout { x, y, panel, units, criteria, labels })
 }
 
 /// The summary's rows, as header → text.
@@ -230,7 +246,7 @@ pub fn text(l: &Layout, cells: &[Cell]) -> String {
     let mut s = String::new();
     for p in &panels {
         if let (Some(pn), Some(pv)) = (&l.panel, p) {
-            s.push_str(&format!("{pn} = {pv}:\n"));
+            s.push_str(&format!("{pn} = {}:\n", l.shown(pn, pv)));
         }
         let corner = format!("{} \\ {}", l.y.as_deref().unwrap_or(""), l.x);
         let w0 = corner.chars().count().max(ys.iter().map(|y| y.as_deref().unwrap_or("").chars().count()).max().unwrap_or(0));
@@ -379,12 +395,13 @@ fn draw_panels(l: &Layout, cells: &[Cell], path: &Path) -> Result<(), Box<dyn st
         b.margin(8).x_label_area_size(40).y_label_area_size(if l.y.is_some() { 62 } else { 10 });
         if text_ok {
             if let (Some(pn), Some(pv)) = (&l.panel, p) {
-                b.caption(format!("{} = {pv}", axis_name(l, pn)), ("sans-serif", 16));
+                b.caption(format!("{} = {}", axis_name(l, pn), l.shown(pn, pv)), ("sans-serif", 16));
             }
         }
         let mut chart = b.build_cartesian_2d(-0.5f64..xs.len() as f64 - 0.5, -0.5f64..ys.len() as f64 - 0.5)?;
         if text_ok {
-            let (xs2, ys2) = (xs.clone(), ys.iter().map(|y| y.clone().unwrap_or_default()).collect::<Vec<_>>());
+            let xs2: Vec<String> = xs.iter().map(|x| l.shown(&l.x, x)).collect();
+            let ys2: Vec<String> = ys.iter().map(|y| y.as_ref().map(|y| l.shown(&yname, y)).unwrap_or_default()).collect();
             chart
                 .configure_mesh()
                 .disable_mesh()
@@ -512,7 +529,7 @@ fn draw_envelope(l: &Layout, env: &[(Option<String>, Vec<(f64, Option<f64>)>)], 
     for k in order {
         let (p, pts) = &env[k];
         let (col, width, label) = match p {
-            Some(v) => (palette[k % palette.len()], 2, format!("{} = {v}", l.panel.clone().unwrap_or_default())),
+            Some(v) => (palette[k % palette.len()], 2, format!("{} = {}", l.panel.clone().unwrap_or_default(), l.shown(l.panel.as_deref().unwrap_or(""), v))),
             None if l.panel.is_some() => (RGBColor(120, 120, 120), 7, format!("every {}", l.panel.clone().unwrap_or_default())),
             None => (palette[0], 3, "envelope".to_string()),
         };

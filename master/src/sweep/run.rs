@@ -494,7 +494,7 @@ pub fn run(sweep: &Sweep, o: &Options) -> Result<Outcome, String> {
         "columns": sweep.columns,
         "column_units": sweep.units,
         "criteria": criteria_meta(sweep, &done),
-        "operability": sweep.operability.as_ref().map(|(x, y)| serde_json::json!({"x": x, "y": y, "panel": sweep.panel})),
+        "operability": sweep.operability.as_ref().map(|(x, y)| serde_json::json!({"x": x, "y": y, "panel": sweep.panel, "labels": sweep.labels})),
         "cases": sweep.cases.len(),
         "completed": done.len(),
         "remaining": remaining,

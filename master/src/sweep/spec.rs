@@ -110,6 +110,8 @@ pub struct Sweep {
     pub operability: Option<(String, Option<String>)>,
     /// The setting with one panel of the operability diagram per value (`operability.panel`).
     pub panel: Option<String>,
+    /// Names for values in the diagram (`operability.labels`): setting → value text → label.
+    pub labels: BTreeMap<String, BTreeMap<String, String>>,
     /// The unit of each column (from the FMUs' model descriptions; `s` for start, stop, step;
     /// empty when it has none).
     pub units: BTreeMap<String, String>,
@@ -650,6 +652,7 @@ impl Sweep {
 
         // operability
         let mut panel = None;
+        let mut labels: BTreeMap<String, BTreeMap<String, String>> = BTreeMap::new();
         let operability = match table(&ctx, &doc, "operability")? {
             None => match columns.len() {
                 0 => None,
@@ -657,7 +660,7 @@ impl Sweep {
                 _ => Some((columns[0].clone(), Some(columns[1].clone()))),
             },
             Some(t) => {
-                check_keys(&ctx, t, "operability", &["x", "y", "panel"])?;
+                check_keys(&ctx, t, "operability", &["x", "y", "panel", "labels"])?;
                 let pick = |k: &str| -> Result<Option<String>, String> {
                     match t.get(k) {
                         None => Ok(None),
@@ -676,6 +679,22 @@ impl Sweep {
                 }
                 if panel.is_some() && y.is_none() {
                     return Err(ctx.err("operability.panel", "needs operability.y too"));
+                }
+                if let Some(v) = t.get("labels") {
+                    let lt = v.as_table().ok_or_else(|| ctx.err("operability.labels", "must be a table: setting = { value = \"label\", ... }"))?;
+                    for (name, m) in lt {
+                        let key = format!("operability.labels.\"{name}\"");
+                        if !columns.contains(name) {
+                            return Err(ctx.err(&key, format!("'{name}' is not a factor, the seed or a derived setting (columns: {})", columns.join(", "))));
+                        }
+                        let m = m.as_table().ok_or_else(|| ctx.err(&key, "must be a table of value = \"label\", e.g. { 1 = \"crest\" }"))?;
+                        let mut out = BTreeMap::new();
+                        for (val, label) in m {
+                            let label = label.as_str().ok_or_else(|| ctx.err(&format!("{key}.\"{val}\""), format!("{} is not a label (a string)", show(label))))?;
+                            out.insert(val.clone(), label.to_string());
+                        }
+                        labels.insert(name.clone(), out);
+                    }
                 }
                 Some((x, y))
             }
@@ -749,7 +768,20 @@ impl Sweep {
                 cases.push(Case { id, settings, hash });
             }
         }
-        Ok(Sweep { file: path.to_path_buf(), system, columns, cases, criteria, operability, panel, units, fmus, system_sha256, inputs })
+        for (name, m) in &labels {
+            let mut taken: Vec<String> = Vec::new();
+            for c in &cases {
+                if let Some(v) = c.get(name).map(|v| v.text()) {
+                    if !taken.contains(&v) {
+                        taken.push(v);
+                    }
+                }
+            }
+            if let Some(k) = m.keys().find(|k| !taken.contains(k)) {
+                return Err(ctx.err(&format!("operability.labels.\"{name}\""), format!("'{k}' is not a value '{name}' takes (its values: {})", taken.join(", "))));
+            }
+        }
+        Ok(Sweep { file: path.to_path_buf(), system, columns, cases, criteria, operability, panel, labels, units, fmus, system_sha256, inputs })
     }
 }
 
