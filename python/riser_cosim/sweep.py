@@ -112,7 +112,13 @@ def _unpacked(data, digest):
         raise RuntimeError("the sweep bundle arrived damaged (SHA-256 differs)")
     part = Path(tempfile.mkdtemp(prefix=f"riser-cosim-bundle-{digest[:16]}-part-"))
     with tarfile.open(fileobj=io.BytesIO(data), mode="r:gz") as tar:
-        tar.extractall(part, filter="data")
+        if hasattr(tarfile, "data_filter"):
+            tar.extractall(part, filter="data")
+        else:  # Python before 3.11.4/3.12: the same checks by hand (regular files inside `part`)
+            for m in tar.getmembers():
+                if not m.isfile() or m.name.startswith("/") or ".." in Path(m.name).parts:
+                    raise RuntimeError(f"the sweep bundle holds an unexpected entry: {m.name}")
+            tar.extractall(part)
     (part / ".complete").write_text(digest)
     try:
         os.rename(part, home)
