@@ -73,14 +73,6 @@ pub fn selected(globs: &[String], name: &str) -> bool {
     globs.is_empty() || globs.iter().any(|g| glob_match(g.trim(), name))
 }
 
-/// One recorded value. A text is shared (`Arc`): the recorder hands the same one on while a String
-/// variable keeps its value, instead of a new allocation per row that the writer thread frees.
-pub(crate) enum Cell {
-    F(f64),
-    I(i32),
-    S(std::sync::Arc<str>),
-}
-
 /// Rows are handed over in batches: one channel message (and at most one wake-up of the writer)
 /// per `BATCH` rows instead of per row.
 const BATCH: usize = 512;
@@ -88,13 +80,57 @@ const BATCH: usize = 512;
 /// Emptied batches the writer hands back for reuse (more in flight are allocated and dropped).
 const SPARE_BATCHES: usize = 4;
 
-/// Whole rows of one width, cell after cell, in one buffer. The writer thread hands the emptied
-/// buffer back ([`Recorder`]'s spares): a profile of full recording had the stepping thread in
-/// malloc for a Vec per row and the writer in free for it, and the two threads contending for
-/// the allocator's lock (futex wake-ups) on every row.
+/// Which of [`Rows`]' buffers a column's values are in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kind {
+    /// `f` (Real)
+    F,
+    /// `i` (Integer; Boolean as 0/1)
+    I,
+    /// `s` (String)
+    S,
+}
+
+impl Kind {
+    pub(crate) fn of(ty: VarType) -> Kind {
+        match ty {
+            VarType::Real => Kind::F,
+            VarType::Integer | VarType::Boolean => Kind::I,
+            VarType::String => Kind::S,
+        }
+    }
+}
+
+/// Whole rows in typed buffers: each row's reals in `f`, its integers and Booleans in `i`, its
+/// texts in `s`, in column order, row after row (the columns' [`Kind`]s say which buffer each
+/// column takes its value from). The writer thread hands the emptied buffers back
+/// ([`Recorder`]'s spares): a profile of full recording had the stepping thread in malloc for a
+/// Vec per row and the writer in free for it, the two threads contending for the allocator's
+/// lock (futex wake-ups), and later the row's 24-byte cells in the stores of the stepping
+/// thread; a real now takes its 8 bytes.
+#[derive(Default)]
 pub(crate) struct Rows {
-    pub(crate) cells: Vec<Cell>,
-    pub(crate) width: usize,
+    pub(crate) f: Vec<f64>,
+    pub(crate) i: Vec<i32>,
+    pub(crate) s: Vec<std::sync::Arc<str>>,
+    /// number of rows
+    pub(crate) n: usize,
+}
+
+impl Rows {
+    /// Empties the buffers, keeping their capacity.
+    pub(crate) fn clear(&mut self) {
+        self.f.clear();
+        self.i.clear();
+        self.s.clear();
+        self.n = 0;
+    }
+
+    /// Whether the buffers hold `n` rows of columns of the kinds `kinds`.
+    pub(crate) fn fits(&self, kinds: &[Kind]) -> bool {
+        let count = |k: Kind| kinds.iter().filter(|&&x| x == k).count() * self.n;
+        self.f.len() == count(Kind::F) && self.i.len() == count(Kind::I) && self.s.len() == count(Kind::S)
+    }
 }
 
 enum Msg {
@@ -122,38 +158,35 @@ pub struct Recorder {
     failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
     last_written: Option<u64>,
     n_steps: u64,
-    /// rows not yet sent, `width` cells each
-    pending: Vec<Cell>,
-    width: usize,
-    spares: std::sync::mpsc::Receiver<Vec<Cell>>,
+    /// rows not yet sent
+    pending: Rows,
+    spares: std::sync::mpsc::Receiver<Rows>,
     /// per column: the text last recorded (String columns)
     texts: Vec<Option<std::sync::Arc<str>>>,
+    /// values per row in each of [`Rows`]' buffers (f, i, s)
+    per_row: (usize, usize, usize),
 }
 
-fn write_cell(w: &mut impl std::io::Write, c: &Cell) -> std::io::Result<()> {
-    match c {
-        Cell::F(x) => {
-            if *x == 0.0 {
-                w.write_all(b"0")
-            } else if x.is_finite() {
-                // the shortest text that reads back to the same f64 (Ryū: several times faster than
-                // the standard formatter, which was a quarter of a full-output run's CPU time);
-                // "1.0" is written "1" as before
-                let mut buf = ryu::Buffer::new();
-                let t = buf.format_finite(*x);
-                w.write_all(t.strip_suffix(".0").unwrap_or(t).as_bytes())
-            } else {
-                write!(w, "{}", x)
-            }
-        }
-        Cell::I(i) => write!(w, "{}", i),
-        Cell::S(s) => {
-            if s.contains([',', '"', '\n', '\r']) {
-                write!(w, "\"{}\"", s.replace('"', "\"\""))
-            } else {
-                w.write_all(s.as_bytes())
-            }
-        }
+fn write_f64(w: &mut impl std::io::Write, x: f64) -> std::io::Result<()> {
+    if x == 0.0 {
+        w.write_all(b"0")
+    } else if x.is_finite() {
+        // the shortest text that reads back to the same f64 (Ryū: several times faster than
+        // the standard formatter, which was a quarter of a full-output run's CPU time);
+        // "1.0" is written "1" as before
+        let mut buf = ryu::Buffer::new();
+        let t = buf.format_finite(x);
+        w.write_all(t.strip_suffix(".0").unwrap_or(t).as_bytes())
+    } else {
+        write!(w, "{}", x)
+    }
+}
+
+fn write_text(w: &mut impl std::io::Write, s: &str) -> std::io::Result<()> {
+    if s.contains([',', '"', '\n', '\r']) {
+        write!(w, "\"{}\"", s.replace('"', "\"\""))
+    } else {
+        w.write_all(s.as_bytes())
     }
 }
 
@@ -181,6 +214,10 @@ impl Format {
 
 /// Where the writer thread puts the rows: the CSV file, or a Parquet file ([`parquet::Sink`]).
 trait RowSink: Send + 'static {
+    /// Writes what comes before the rows (the CSV header line).
+    fn start(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
     /// Takes the rows' cells, leaving `rows.cells` empty (its capacity is reused).
     fn push(&mut self, rows: &mut Rows) -> std::io::Result<()>;
     /// Makes what was pushed durable (a CSV flush; a Parquet row group).
@@ -196,22 +233,38 @@ trait RowSink: Send + 'static {
 struct CsvSink {
     file: std::fs::File,
     buf: Vec<u8>,
+    kinds: Vec<Kind>,
 }
 
 impl RowSink for CsvSink {
-    fn push(&mut self, rows: &mut Rows) -> std::io::Result<()> {
+    /// `buf` holds the header line when the sink is made.
+    fn start(&mut self) -> std::io::Result<()> {
+        self.file.write_all(&self.buf)?;
         self.buf.clear();
-        for cells in rows.cells.chunks(rows.width.max(1)) {
-            for (k, c) in cells.iter().enumerate() {
+        self.buf.reserve(1 << 20);
+        Ok(())
+    }
+    fn push(&mut self, rows: &mut Rows) -> std::io::Result<()> {
+        if !rows.fits(&self.kinds) {
+            return Err(std::io::Error::other("rows that do not fit the columns"));
+        }
+        self.buf.clear();
+        let (mut f, mut i, mut s) = (rows.f.iter(), rows.i.iter(), rows.s.iter());
+        for _ in 0..rows.n {
+            for (k, kind) in self.kinds.iter().enumerate() {
                 if k > 0 {
                     self.buf.push(b',');
                 }
-                // writing into a Vec cannot fail
-                let _ = write_cell(&mut self.buf, c);
+                // writing into a Vec cannot fail; `fits` holds enough values of each kind
+                let _ = match kind {
+                    Kind::F => write_f64(&mut self.buf, f.next().copied().unwrap_or_default()),
+                    Kind::I => write!(self.buf, "{}", i.next().copied().unwrap_or_default()),
+                    Kind::S => write_text(&mut self.buf, s.next().map_or("", |t| t)),
+                };
             }
             self.buf.push(b'\n');
         }
-        rows.cells.clear();
+        rows.clear();
         self.file.write_all(&self.buf)
     }
     fn flush(&mut self) -> std::io::Result<()> {
@@ -240,10 +293,13 @@ impl RowSink for parquet::Sink {
 fn writer_thread(
     mut sink: impl RowSink,
     rx: std::sync::mpsc::Receiver<Msg>,
-    spares: std::sync::mpsc::SyncSender<Vec<Cell>>,
+    spares: std::sync::mpsc::SyncSender<Rows>,
     failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
 ) -> std::io::Result<()> {
-    let mut result = Ok(());
+    let mut result = sink.start();
+    if result.is_err() {
+        failed.store(true, std::sync::atomic::Ordering::Release);
+    }
     for msg in rx {
         match msg {
             Msg::Rows(mut rows) => {
@@ -253,9 +309,9 @@ fn writer_thread(
                         failed.store(true, std::sync::atomic::Ordering::Release);
                     }
                 }
-                rows.cells.clear();
-                // a full spare queue drops the buffer (here, on the writer's side)
-                let _ = spares.try_send(rows.cells);
+                rows.clear();
+                // a full spare queue drops the buffers (here, on the writer's side)
+                let _ = spares.try_send(rows);
             }
             Msg::Flush(ack) => {
                 let r = match &result {
@@ -282,21 +338,32 @@ impl Recorder {
     pub fn create_as(path: &Path, format: Format, units: &[String], columns: Vec<Column>, every: u64, iterations_column: bool, n_steps: u64, watch: &mut Watch) -> std::io::Result<Recorder> {
         let f = std::fs::File::create(path)?;
         let (tx, rx) = std::sync::mpsc::sync_channel::<Msg>(4096);
-        let (spares_tx, spares) = std::sync::mpsc::sync_channel::<Vec<Cell>>(SPARE_BATCHES);
+        let (spares_tx, spares) = std::sync::mpsc::sync_channel::<Rows>(SPARE_BATCHES);
         let failed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let failed2 = failed.clone();
-        let width = columns.len() + 1 + iterations_column as usize;
         let writer = match format {
             Format::Csv => {
-                let sink = CsvSink { file: f, buf: Vec::with_capacity(1 << 20) };
-                let w = std::thread::Builder::new().name("results.csv".into()).spawn(move || writer_thread(sink, rx, spares_tx, failed2))?;
-                let mut header = vec![Cell::S("time".into())];
-                header.extend(columns.iter().map(|c| Cell::S(c.header.as_str().into())));
+                let mut kinds = vec![Kind::F];
+                kinds.extend(columns.iter().map(|c| Kind::of(c.ty)));
                 if iterations_column {
-                    header.push(Cell::S("cosim.iterations".into()));
+                    kinds.push(Kind::I);
                 }
-                tx.send(Msg::Rows(Rows { cells: header, width })).map_err(|_| std::io::Error::other("the results writer stopped"))?;
-                w
+                // the header line, the writer thread's first write
+                let mut header = vec!["time"];
+                header.extend(columns.iter().map(|c| c.header.as_str()));
+                if iterations_column {
+                    header.push("cosim.iterations");
+                }
+                let mut line = Vec::new();
+                for (k, c) in header.iter().enumerate() {
+                    if k > 0 {
+                        line.push(b',');
+                    }
+                    write_text(&mut line, c)?;
+                }
+                line.push(b'\n');
+                let sink = CsvSink { file: f, buf: line, kinds };
+                std::thread::Builder::new().name("results.csv".into()).spawn(move || writer_thread(sink, rx, spares_tx, failed2))?
             }
             Format::Parquet => {
                 let sink = parquet::Sink::create(f, &parquet::Layout::new(&columns, units, iterations_column))?;
@@ -307,6 +374,8 @@ impl Recorder {
         watch.sample_every(every);
         let handles = columns.iter().map(|c| watch.add_sampled(VarRef { slave: c.slave, vr: c.vr }, c.ty)).collect();
         let n_columns = columns.len();
+        let count = |k: Kind| columns.iter().filter(|c| Kind::of(c.ty) == k).count();
+        let per_row = (1 + count(Kind::F), count(Kind::I) + iterations_column as usize, count(Kind::S));
         Ok(Recorder {
             tx: Some(tx),
             writer: Some(writer),
@@ -318,10 +387,10 @@ impl Recorder {
             failed,
             last_written: None,
             n_steps,
-            pending: Vec::new(),
-            width,
+            pending: Rows::default(),
             spares,
             texts: vec![None; n_columns],
+            per_row,
         })
     }
 
@@ -344,29 +413,39 @@ impl Recorder {
         if self.last_written == Some(info.step_index) {
             return Ok(());
         }
-        if self.pending.capacity() == 0 {
-            self.pending = self.spares.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH * self.width));
+        if self.pending.n == 0 && self.pending.f.capacity() == 0 {
+            match self.spares.try_recv() {
+                Ok(spare) => self.pending = spare,
+                Err(_) => {
+                    let (f, i, s) = self.per_row;
+                    self.pending.f.reserve(BATCH * f);
+                    self.pending.i.reserve(BATCH * i);
+                    self.pending.s.reserve(BATCH * s);
+                }
+            }
         }
         let row = &mut self.pending;
-        row.push(Cell::F(info.time));
-        let texts = &mut self.texts;
-        row.extend(self.handles.iter().enumerate().map(|(k, &h)| match h.var_type() {
-            VarType::Real => Cell::F(obs.real(h)),
-            VarType::Integer => Cell::I(obs.integer(h)),
-            VarType::Boolean => Cell::I(obs.boolean(h) as i32),
-            VarType::String => {
-                let v = obs.string(h);
-                let t = &mut texts[k];
-                if t.as_deref() != Some(v) {
-                    *t = Some(v.into());
+        row.f.push(info.time);
+        for (k, &h) in self.handles.iter().enumerate() {
+            match h.var_type() {
+                VarType::Real => row.f.push(obs.real(h)),
+                VarType::Integer => row.i.push(obs.integer(h)),
+                VarType::Boolean => row.i.push(obs.boolean(h) as i32),
+                VarType::String => {
+                    let v = obs.string(h);
+                    let t = &mut self.texts[k];
+                    if t.as_deref() != Some(v) {
+                        *t = Some(v.into());
+                    }
+                    row.s.push(t.clone().unwrap_or_default());
                 }
-                Cell::S(t.clone().unwrap_or_default())
             }
-        }));
-        if self.iterations_column {
-            row.push(Cell::I(info.iterations as i32));
         }
-        if self.pending.len() >= BATCH * self.width {
+        if self.iterations_column {
+            row.i.push(info.iterations as i32);
+        }
+        row.n += 1;
+        if row.n >= BATCH {
             self.send_pending()?;
         }
         self.rows += 1;
@@ -375,13 +454,13 @@ impl Recorder {
     }
 
     fn send_pending(&mut self) -> Result<(), String> {
-        if self.pending.is_empty() {
+        if self.pending.n == 0 {
             return Ok(());
         }
         let tx = self.tx.as_ref().ok_or("the results file is already closed")?;
-        // the next row takes a spare buffer (or a new one)
-        let cells = std::mem::take(&mut self.pending);
-        tx.send(Msg::Rows(Rows { cells, width: self.width })).map_err(|_| "the results writer stopped (disk full or file removed?)".to_string())
+        // the next row takes a spare buffer (or new ones)
+        let rows = std::mem::take(&mut self.pending);
+        tx.send(Msg::Rows(rows)).map_err(|_| "the results writer stopped (disk full or file removed?)".to_string())
     }
 
     /// Writes everything recorded so far to disk (waits for the writer thread).
@@ -567,7 +646,7 @@ mod tests {
         let values = [1.0, -1.0, 0.1, 1e-7, 1.5e-5, 374000.0, 373999.99999999994, 1e21, 1e300, -2.2250738585072014e-308, 5e-324, 123456789.125, -0.0, 0.0];
         for x in values {
             let mut out = Vec::new();
-            write_cell(&mut out, &Cell::F(x)).unwrap();
+            write_f64(&mut out, x).unwrap();
             let t = String::from_utf8(out).unwrap();
             let back: f64 = t.parse().unwrap();
             assert!(back == x, "{x:e} written as {t} reads {back:e}");
@@ -577,7 +656,7 @@ mod tests {
         }
         let text = |x: f64| {
             let mut out = Vec::new();
-            write_cell(&mut out, &Cell::F(x)).unwrap();
+            write_f64(&mut out, x).unwrap();
             String::from_utf8(out).unwrap()
         };
         assert_eq!(text(1.0), "1");

@@ -9,7 +9,7 @@
 //! ends, fails or is interrupted (Ctrl-C) closes it properly; a run killed outright (SIGKILL,
 //! power loss) leaves a file no reader opens. The CSV stays the default for that reason.
 
-use super::{Cell, Column, Rows};
+use super::{Column, Kind, Rows};
 use crate::algorithm::VarType;
 use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int32Type};
@@ -133,26 +133,30 @@ impl Sink {
         Ok(Sink { writer: Some(writer), bufs })
     }
 
-    /// Buffers whole rows (taking the cells, `rows.cells` is left empty); writes a row group
-    /// once [`ROW_GROUP`] rows are buffered.
+    /// Buffers whole rows (`rows` is left empty); writes a row group once [`ROW_GROUP`] rows are
+    /// buffered.
     pub(crate) fn push(&mut self, rows: &mut Rows) -> std::io::Result<()> {
-        if rows.width != self.bufs.len() || rows.cells.len() % rows.width.max(1) != 0 {
-            return Err(std::io::Error::other(format!("rows of {} cells for {} columns", rows.width, self.bufs.len())));
+        let kinds: Vec<Kind> = self.bufs.iter().map(|b| match b {
+            Buf::F(_) => Kind::F,
+            Buf::I(_) | Buf::B(_) => Kind::I,
+            Buf::S(_) => Kind::S,
+        }).collect();
+        if !rows.fits(&kinds) {
+            return Err(std::io::Error::other(format!("rows that do not fit the {} columns", self.bufs.len())));
         }
-        let n = self.bufs.len();
-        let mut cells = rows.cells.drain(..);
-        while cells.len() > 0 {
-            for (b, c) in self.bufs.iter_mut().zip(cells.by_ref().take(n)) {
-                match (b, c) {
-                    (Buf::F(v), Cell::F(x)) => v.push(x),
-                    (Buf::I(v), Cell::I(x)) => v.push(x),
-                    (Buf::B(v), Cell::I(x)) => v.push(x != 0),
-                    (Buf::S(v), Cell::S(s)) => v.push(ByteArray::from(s.as_bytes().to_vec())),
-                    (Buf::F(v), Cell::I(x)) => v.push(x as f64),
-                    _ => return Err(std::io::Error::other("a cell of the wrong type")),
+        let (mut f, mut i, mut s) = (rows.f.iter(), rows.i.iter(), rows.s.iter());
+        for _ in 0..rows.n {
+            // `fits` holds enough values of each kind
+            for b in self.bufs.iter_mut() {
+                match b {
+                    Buf::F(v) => v.push(f.next().copied().unwrap_or_default()),
+                    Buf::I(v) => v.push(i.next().copied().unwrap_or_default()),
+                    Buf::B(v) => v.push(i.next().is_some_and(|&x| x != 0)),
+                    Buf::S(v) => v.push(ByteArray::from(s.next().map_or(&[][..], |t| t.as_bytes()).to_vec())),
                 }
             }
         }
+        rows.clear();
         if self.bufs.first().map_or(0, Buf::len) >= ROW_GROUP {
             self.write_group()?;
         }
@@ -213,20 +217,18 @@ pub fn write_table(path: &std::path::Path, headers: &[String], rows: &[Vec<Strin
     let layout = Layout { names: headers.to_vec(), types: types.clone(), units: vec![String::new(); headers.len()] };
     let file = std::fs::File::create(path)?;
     let mut sink = Sink::create(file, &layout)?;
-    let cells: Vec<Cell> = rows
-        .iter()
-        .flat_map(|r| {
-            types.iter().enumerate().map(move |(k, t)| {
-                let c = r.get(k).cloned().unwrap_or_default();
-                match t {
-                    VarType::Real => Cell::F(c.parse().unwrap_or(f64::NAN)),
-                    VarType::Boolean => Cell::I((c == "true") as i32),
-                    _ => Cell::S(c.into()),
-                }
-            })
-        })
-        .collect();
-    sink.push(&mut Rows { cells, width: types.len() })?;
+    let mut cells = Rows { n: rows.len(), ..Rows::default() };
+    for r in rows {
+        for (k, t) in types.iter().enumerate() {
+            let c = r.get(k).map(String::as_str).unwrap_or("");
+            match t {
+                VarType::Real => cells.f.push(c.parse().unwrap_or(f64::NAN)),
+                VarType::Boolean => cells.i.push((c == "true") as i32),
+                _ => cells.s.push(c.into()),
+            }
+        }
+    }
+    sink.push(&mut cells)?;
     sink.close()
 }
 
@@ -302,10 +304,13 @@ mod tests {
         };
         let mut sink = Sink::create(std::fs::File::create(&p).unwrap(), &layout).unwrap();
         let n = ROW_GROUP + 10;
-        let cells: Vec<Cell> = (0..n).flat_map(|k| [Cell::F(k as f64 * 1e-3), Cell::F((k as f64).sin()), Cell::I(k as i32), Cell::I((k % 2) as i32)]).collect();
-        let mut rows = Rows { cells, width: 4 };
+        let mut rows = Rows { n, ..Rows::default() };
+        for k in 0..n {
+            rows.f.extend([k as f64 * 1e-3, (k as f64).sin()]);
+            rows.i.extend([k as i32, (k % 2) as i32]);
+        }
         sink.push(&mut rows).unwrap();
-        assert!(rows.cells.is_empty(), "the sink takes the cells");
+        assert!(rows.n == 0 && rows.f.is_empty() && rows.i.is_empty(), "the sink empties the rows");
         sink.close().unwrap();
         let (h, cols, units) = read(&p).unwrap();
         assert_eq!(h, layout.names);
