@@ -325,6 +325,7 @@ def main():
     ap.add_argument("--reference-fmus", default=os.environ.get("REFERENCE_FMUS", str(REF_DIR)),
                     help="folder with the Reference FMUs Dahlquist.fmu and Feedthrough.fmu, FMI 2.0 CS (default $REFERENCE_FMUS, else target/reference-fmus)")
     ap.add_argument("--no-perf", action="store_true", help="no perf profiles")
+    ap.add_argument("--no-sweeps", action="store_true", help="no sweep throughput (tools/study/bench_sweep.py)")
     a = ap.parse_args()
     work = Path(a.work)
     rows = []
@@ -367,7 +368,20 @@ def main():
             print(f"bench: pymaster waves-2m: {py['inner']:.1f} s", file=sys.stderr)
         else:
             print(f"bench: pymaster failed: {out[-400:]}", file=sys.stderr)
+    sweeps = None
+    if not a.no_sweeps:
+        # the sweep throughput (tools/study/bench_sweep.py: local and Dask, 1 and 2 workers)
+        r = subprocess.run([sys.executable, str(ROOT / "tools" / "study" / "bench_sweep.py"), "--repeat", "2"], capture_output=True, text=True,
+                           env={**os.environ, "COSIM_BIN": a.cosim})
+        if r.returncode == 0:
+            sweeps = r.stdout.strip()
+            print("bench: sweeps measured", file=sys.stderr)
+        else:
+            print(f"bench: the sweep benchmark failed: {r.stderr[-400:]}", file=sys.stderr)
     write(a, rows, py, machine(), osc, alone, jac, ref, wprof)
+    if sweeps:
+        with open(a.doc, "a") as f:
+            f.write("\n" + sweeps + "\n")
 
 
 def write(a, rows, py, mach, osc=None, alone=(), jac=None, ref=None, wprof=None):
