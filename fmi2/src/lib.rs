@@ -1,9 +1,11 @@
+#![deny(unsafe_op_in_unsafe_fn)]
 //! FMI 2.0 in one place for the riser-cosim project.
 //!
 //! - [`abi`]: the C types and function-pointer typedefs of the standard's headers;
 //! - [`description`]: the modelDescription.xml data model, writer, reader and checks;
 //! - [`export`]: the Co-Simulation export layer (model trait, state machine, panic barrier, FMU
 //!   state) and the [`export_fmu!`] macro;
+//! - [`table`]: an FMU as its model plus one variable table ([`table::TableFmu`]);
 //! - [`package`]: the .fmu archive layout;
 //! - [`xml`]: a small element tree used by the description and by SSP readers.
 
@@ -16,3 +18,4 @@ pub mod xml;
 
 pub use description::ModelDescription;
 pub use export::{Model, ModelError, ModelResult};
+pub use table::ParamError;

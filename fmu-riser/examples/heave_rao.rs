@@ -4,7 +4,9 @@
 //! only weakly into the estimate).
 //! cargo run -p fmu-riser --release --example heave_rao [T=10] [cdend=0.6] [force]
 //! (`force`: Force coupling with the wire force held at tension_start, i.e. an ideal tensioner)
-use riser_platform::standin::SpringTensioner;
+#[path = "../tests/support/standin.rs"]
+mod standin;
+use standin::SpringTensioner;
 use riser_platform::system::{CouplingMode, Inputs, Params, RiserPlatform, SeaKind};
 
 fn main() {

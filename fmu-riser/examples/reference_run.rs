@@ -3,7 +3,9 @@
 //! tensioner. Prints the wall time and a few outputs.
 //!
 //! cargo run -p fmu-riser --release --example reference_run [calm|jonswap] [dt=<s>] [moor=<s>]
-use riser_platform::standin::SpringTensioner;
+#[path = "../tests/support/standin.rs"]
+mod standin;
+use standin::SpringTensioner;
 use riser_platform::system::{Inputs, Params, RiserPlatform, SeaKind};
 use std::time::Instant;
 

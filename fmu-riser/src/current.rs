@@ -5,24 +5,14 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// Invalid current profile.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum CurrentError {
     /// The text names the offending point and what is wrong with it.
+    #[error("invalid current profile: {0}")]
     InvalidProfile(String),
 }
-
-impl fmt::Display for CurrentError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            CurrentError::InvalidProfile(s) => write!(f, "invalid current profile: {s}"),
-        }
-    }
-}
-
-impl std::error::Error for CurrentError {}
 
 /// Current profile: points (z [m], u [m/s]) sorted by ascending z, linear in between, constant
 /// beyond the ends; no points means no current.

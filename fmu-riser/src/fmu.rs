@@ -1,131 +1,34 @@
-//! The `riser_platform` FMU: the variable table and the one export-macro call. FMI call order,
-//! pointers, panics and FMU state are handled by `fmi2::export`; the physics is in [`crate::system`].
+//! The `riser_platform` FMU: the variable table of [`RiserPlatform`]. FMI call order, pointers,
+//! panics and FMU state are handled by `fmi2::export`, the instance by `fmi2::table`; the
+//! physics is in [`crate::system`].
 
-use crate::system::{CouplingMode, Inputs, Outputs, ParamError, Params, PayoutMode, ReleasePhase, RestoreError, RiserPlatform, SeaKind};
-use fmi2::description::{Causality::*, DefaultExperiment, ModelDescription, Variability::*};
-use fmi2::table::{Boolean, Feedthrough, Integer, Lazy, Physics, Real, Table};
-use fmi2::{Model, ModelError, ModelResult};
-use serde::{Deserialize, Serialize};
+use crate::system::{CouplingMode, Inputs, Outputs, Params, PayoutMode, ReleasePhase, RestoreError, RiserPlatform, SeaKind};
+use fmi2::description::DefaultExperiment;
+use fmi2::table::{Boolean, Feedthrough, Integer, Physics, Real, Table, TableFmu};
+use fmi2::{bool_input, bool_output, calculated, input, int_output, int_param, output, param, ModelError};
 
 pub const MODEL_IDENTIFIER: &str = "riser_platform";
 
-/// Integer-coded choices as the host set them (validated at fmi2ExitInitializationMode).
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
-struct Codes {
-    sea: i32,
-    coupling: i32,
-    payout_mode: i32,
-    release_phase: i32,
-    /// the counts as the host set them (checked when the model is built: a negative count is
-    /// reported as given, not clamped first)
-    n_components: i32,
-    n_segments: i32,
-    spar_strips: i32,
-    n_lines: i32,
-}
-
-/// The instance data. An FMU state coming back through fmi2DeSerializeFMUstate is re-validated
-/// before it is accepted ([`Unchecked`]); on failure the export layer reports fmi2Error and keeps
-/// the previous state. (fmi2SetFMUstate takes in-memory states this instance made itself.)
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(try_from = "Unchecked")]
-pub struct RiserFmu {
-    p: Params,
-    codes: Codes,
-    inp: Inputs,
-    start_time: f64,
-    lazy: Lazy<RiserPlatform, Outputs>,
-}
-
-/// [`RiserFmu`] as read from bytes, before the checks: the same fields in the same order (so the
-/// same serialised form).
-#[derive(Deserialize)]
-struct Unchecked {
-    p: Params,
-    codes: Codes,
-    inp: Inputs,
-    start_time: f64,
-    lazy: Lazy<RiserPlatform, Outputs>,
-}
-
-impl TryFrom<Unchecked> for RiserFmu {
-    type Error = String;
-    fn try_from(u: Unchecked) -> Result<Self, String> {
-        let f = RiserFmu { p: u.p, codes: u.codes, inp: u.inp, start_time: u.start_time, lazy: u.lazy };
-        f.check_restored().map_err(|e| format!("the riser_platform state was refused: {e}"))?;
-        Ok(f)
-    }
-}
-
-impl RiserFmu {
-    /// The checks of a restored instance: inputs and start time finite; once initialised, the
-    /// model re-validated ([`RiserPlatform::check_restored`]: parameters within their bounds,
-    /// derived data as the parameters give it, state sized and finite), built from the
-    /// parameters and start time this instance holds, and its cached outputs finite. (Before
-    /// initialisation the parameters are checked at fmi2ExitInitializationMode as usual.)
-    fn check_restored(&self) -> Result<(), String> {
-        let i = &self.inp;
-        for (name, v) in [("winch.payout_rate", i.payout_rate), ("winch.payout", i.payout), ("winch.force", i.wire_force), ("start time", self.start_time)] {
-            if !v.is_finite() {
-                return Err(format!("'{name}' = {v} is not finite"));
-            }
-        }
-        let Some(m) = self.lazy.model() else { return Ok(()) };
-        m.check_restored().map_err(|e| match e {
-            RestoreError::Param(e) => param_message(&e),
-            RestoreError::State(s) => s,
-        })?;
-        let p = decode(&self.p, self.codes).map_err(|e| e.message)?;
-        if bincode::serialize(&p).ok() != bincode::serialize(m.params()).ok() || m.start_time().to_bits() != self.start_time.to_bits() {
-            return Err("the model's parameters or start time differ from the instance's".into());
-        }
-        let o = self.lazy.out();
-        if o.reals().iter().any(|v| !v.is_finite()) || o.endstop_contacts < 0 {
-            return Err("a cached output is not finite".into());
-        }
-        Ok(())
-    }
-}
+/// The FMU instance. An FMU state coming back through fmi2DeSerializeFMUstate is re-validated
+/// before it is accepted ([`check_restored`]); on failure the export layer reports fmi2Error and
+/// keeps the previous state. (fmi2SetFMUstate takes in-memory states this instance made itself.)
+pub type RiserFmu = TableFmu<RiserPlatform>;
 
 impl Physics for RiserPlatform {
+    type Params = Params;
     type Inputs = Inputs;
     type Outputs = Outputs;
-    fn set_inputs(&mut self, i: Inputs) {
-        RiserPlatform::set_inputs(self, i)
-    }
-    fn outputs(&self) -> Outputs {
-        RiserPlatform::outputs(self)
+    fn table() -> &'static Table<Self> {
+        &TABLE
     }
 }
 
-macro_rules! param {
-    ($name:literal, $unit:literal, $desc:literal, $($field:ident).+) => {
-        Real { name: $name, field: stringify!($($field).+), causality: Parameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &RiserFmu| f.p.$($field).+, set: Some(|f: &mut RiserFmu, v| f.p.$($field).+ = v) }
-    };
-}
-macro_rules! output {
-    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, field: "", causality: Output, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.lazy.out().$field, set: None }
-    };
-}
-macro_rules! input {
-    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, field: "", causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &RiserFmu| f.inp.$field, set: Some(|f: &mut RiserFmu, v| f.inp.$field = v) }
-    };
-}
-/// A calculated parameter read from the (initialised) model.
-macro_rules! calc {
-    ($name:literal, $unit:literal, $desc:literal, $method:ident) => {
-        Real { name: $name, field: "", causality: CalculatedParameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &RiserFmu| f.lazy.model().map_or(f64::NAN, |m| m.$method()), set: None }
-    };
-}
-macro_rules! int_param {
-    ($name:literal, $field:literal, $desc:literal, $get:expr, $set:expr) => {
-        Integer { name: $name, field: $field, causality: Parameter, variability: Fixed, description: $desc, get: $get, set: Some($set) }
-    };
-}
+fmi2::int_codes!(SeaKind { 0 => Calm: "calm", 1 => Regular: "regular", 2 => Jonswap: "JONSWAP" });
+fmi2::int_codes!(CouplingMode { 0 => PayoutRate: "payout rate in", 1 => Force: "force in" });
+fmi2::int_codes!(ReleasePhase { 0 => AtTime: "at disconnect.time", 1 => Crest: "crest", 2 => Trough: "trough", 3 => MidRise: "mid-rise", 4 => MidFall: "mid-fall" });
+fmi2::int_codes!(PayoutMode { 0 => Rate: "rate", 1 => DriftFree: "drift-free" });
 
-static REALS: &[Real<RiserFmu>] = &[
+static REALS: &[Real<RiserPlatform>] = &[
     param!("env.rho", "kg/m3", "Sea water density", rho),
     param!("env.g", "m/s2", "Gravitational acceleration", g),
     param!("env.depth", "m", "Water depth h (seabed at z = -h)", depth),
@@ -222,34 +125,30 @@ static REALS: &[Real<RiserFmu>] = &[
     output!("ufj.angle", "rad", "Upper flex joint angle", ufj_angle),
     output!("lfj.angle", "rad", "Lower flex joint angle", lfj_angle),
     output!("wave.elevation", "m", "Wave elevation at the platform", wave_elevation),
-    calc!("platform.hull_mass", "kg", "Hull mass from ballasting at the given draft in the static state", hull_mass),
-    calc!("riser.stack_mass", "kg", "Mass of the disconnected stack (riser steel + LMRP)", stack_mass),
-    calc!("riser.stack_submerged_weight", "N", "Submerged weight of the disconnected stack", stack_submerged_weight),
-    calc!("riser.axial_period", "s", "Period of the first axial mode of the hung-off stack (platform heave, wire, riser and LMRP)", axial_period),
-    calc!("solver.dt_used", "s", "Internal integration step in use", dt_internal),
+    calculated!("platform.hull_mass", "kg", "Hull mass from ballasting at the given draft in the static state", hull_mass),
+    calculated!("riser.stack_mass", "kg", "Mass of the disconnected stack (riser steel + LMRP)", stack_mass),
+    calculated!("riser.stack_submerged_weight", "N", "Submerged weight of the disconnected stack", stack_submerged_weight),
+    calculated!("riser.axial_period", "s", "Period of the first axial mode of the hung-off stack (platform heave, wire, riser and LMRP)", axial_period),
+    calculated!("solver.dt_used", "s", "Internal integration step in use", dt_internal),
 ];
 
-static INTEGERS: &[Integer<RiserFmu>] = &[
-    int_param!("waves.kind", "sea", "Sea state: 0 = calm, 1 = regular Airy waves, 2 = irregular JONSWAP", |f: &RiserFmu| f.codes.sea, |f: &mut RiserFmu, v| f.codes.sea = v),
-    int_param!("waves.seed", "seed", "JONSWAP random phase seed", |f: &RiserFmu| f.p.seed as i32, |f: &mut RiserFmu, v| f.p.seed = v as u32 as u64),
-    int_param!("waves.n_components", "n_components", "JONSWAP component count", |f: &RiserFmu| f.codes.n_components, |f: &mut RiserFmu, v| f.codes.n_components = v),
-    int_param!("riser.n_segments", "n_segments", "Number of riser segments", |f: &RiserFmu| f.codes.n_segments, |f: &mut RiserFmu, v| f.codes.n_segments = v),
-    int_param!("spar.strips", "spar_strips", "Number of Morison strips along the hull", |f: &RiserFmu| f.codes.spar_strips, |f: &mut RiserFmu, v| f.codes.spar_strips = v),
-    int_param!("mooring.n_lines", "mooring.n_lines", "Number of mooring lines", |f: &RiserFmu| f.codes.n_lines, |f: &mut RiserFmu, v| f.codes.n_lines = v),
-    int_param!("coupling.mode", "coupling", "Exchange direction: 0 = payout rate in, tension out (kinetic-kinematic); 1 = wire force in, rod velocity out (kinematic-kinetic)", |f: &RiserFmu| f.codes.coupling, |f: &mut RiserFmu, v| f.codes.coupling = v),
-    int_param!("disconnect.phase", "release_phase", "When to release after disconnect.time: 0 = at disconnect.time, 1 = at the next heave crest, 2 = trough, 3 = mid-rise, 4 = mid-fall (of the platform heave)", |f: &RiserFmu| f.codes.release_phase, |f: &mut RiserFmu, v| f.codes.release_phase = v),
-    int_param!("winch.payout_mode", "payout_mode", "0 = integrate the payout rate; 1 = drift-free: payout input plus rate times the time since the communication point", |f: &RiserFmu| f.codes.payout_mode, |f: &mut RiserFmu, v| f.codes.payout_mode = v),
-    Integer { name: "bop.impacts", field: "", causality: Output, variability: Discrete, description: "Number of LMRP impacts on the BOP after the release",
-        get: |f: &RiserFmu| f.lazy.out().bop_impacts, set: None },
-    Integer { name: "endstop.contacts", field: "", causality: Output, variability: Discrete, description: "Number of cap-end limit episodes so far (piston on its cap-end stop, or the ring on the closed cylinder)",
-        get: |f: &RiserFmu| f.lazy.out().endstop_contacts, set: None },
+static INTEGERS: &[Integer<RiserPlatform>] = &[
+    int_param!("waves.kind", "Sea state: 0 = calm, 1 = regular Airy waves, 2 = irregular JONSWAP", sea),
+    int_param!("waves.seed", "JONSWAP random phase seed", seed),
+    int_param!("waves.n_components", "JONSWAP component count", n_components),
+    int_param!("riser.n_segments", "Number of riser segments", n_segments),
+    int_param!("spar.strips", "Number of Morison strips along the hull", spar_strips),
+    int_param!("mooring.n_lines", "Number of mooring lines", mooring.n_lines),
+    int_param!("coupling.mode", "Exchange direction: 0 = payout rate in, tension out (kinetic-kinematic); 1 = wire force in, rod velocity out (kinematic-kinetic)", coupling),
+    int_param!("disconnect.phase", "When to release after disconnect.time: 0 = at disconnect.time, 1 = at the next heave crest, 2 = trough, 3 = mid-rise, 4 = mid-fall (of the platform heave)", release_phase),
+    int_param!("winch.payout_mode", "0 = integrate the payout rate; 1 = drift-free: payout input plus rate times the time since the communication point", payout_mode),
+    int_output!("bop.impacts", "Number of LMRP impacts on the BOP after the release", bop_impacts),
+    int_output!("endstop.contacts", "Number of cap-end limit episodes so far (piston on its cap-end stop, or the ring on the closed cylinder)", endstop_contacts),
 ];
 
-static BOOLEANS: &[Boolean<RiserFmu>] = &[
-    Boolean { name: "disconnect", field: "", causality: Input, variability: Discrete, description: "Release the LMRP when this becomes true (besides disconnect.time)",
-        get: |f: &RiserFmu| f.inp.disconnect, set: Some(|f: &mut RiserFmu, v| f.inp.disconnect = v) },
-    Boolean { name: "disconnected", field: "", causality: Output, variability: Discrete, description: "True once the LMRP has been released (connect to tensioner.arv.trigger)",
-        get: |f: &RiserFmu| f.lazy.out().disconnected, set: None },
+static BOOLEANS: &[Boolean<RiserPlatform>] = &[
+    bool_input!("disconnect", "Release the LMRP when this becomes true (besides disconnect.time)", disconnect),
+    bool_output!("disconnected", "True once the LMRP has been released (connect to tensioner.arv.trigger)", disconnected),
 ];
 
 /// Direct feedthrough: none. [`RiserPlatform::set_inputs`] only stores the inputs for the next
@@ -258,133 +157,44 @@ static BOOLEANS: &[Boolean<RiserFmu>] = &[
 /// (`("output", &["input", ..])`); `master/tests/feedthrough.rs` measures it on the built FMU.
 static FEEDTHROUGH: &[Feedthrough] = &[];
 
-pub static TABLE: Table<RiserFmu> = Table { reals: REALS, integers: INTEGERS, booleans: BOOLEANS, feedthrough: FEEDTHROUGH };
+pub static TABLE: Table<RiserPlatform> = Table {
+    model_name: "riser_platform",
+    model_identifier: MODEL_IDENTIFIER,
+    description: "Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, docs/model.md section 3.",
+    version: env!("CARGO_PKG_VERSION"),
+    default_experiment: DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) },
+    reals: REALS,
+    integers: INTEGERS,
+    booleans: BOOLEANS,
+    vr_base: [0, 0, 0],
+    feedthrough: Some(FEEDTHROUGH),
+    // in static equilibrium at the start time
+    build: |p, t_start| RiserPlatform::new(p.clone(), t_start),
+    start_inputs: |_| Inputs::default(),
+    set_inputs: RiserPlatform::set_inputs,
+    outputs: RiserPlatform::outputs,
+    // errors name parameters by their FMI variables (e.g. the sub-step budget: solver.dt_internal)
+    step: |m, t, h| m.step(t, h).map_err(|e| ModelError::new(e.describe(&|field| TABLE.fmi_name(field)))),
+    check_restored: Some(check_restored),
+};
 
-/// The model's parameters with the integer-coded choices decoded (validated).
-fn decode(p: &Params, codes: Codes) -> ModelResult<Params> {
-    let mut p = p.clone();
-    p.sea = match codes.sea {
-        0 => SeaKind::Calm,
-        1 => SeaKind::Regular,
-        2 => SeaKind::Jonswap,
-        v => return Err(ModelError::new(format!("parameter 'waves.kind' = {} is not valid: use 0 (calm), 1 (regular) or 2 (JONSWAP)", v))),
-    };
-    p.coupling = match codes.coupling {
-        0 => CouplingMode::PayoutRate,
-        1 => CouplingMode::Force,
-        v => return Err(ModelError::new(format!("parameter 'coupling.mode' = {} is not valid: use 0 (payout rate in) or 1 (force in)", v))),
-    };
-    let count = |name: &str, v: i32| -> ModelResult<usize> {
-        usize::try_from(v).map_err(|_| ModelError::new(format!("parameter '{name}' = {v} is not valid: a count cannot be negative")))
-    };
-    p.n_components = count("waves.n_components", codes.n_components)?;
-    p.n_segments = count("riser.n_segments", codes.n_segments)?;
-    p.spar_strips = count("spar.strips", codes.spar_strips)?;
-    p.mooring.n_lines = count("mooring.n_lines", codes.n_lines)?;
-    p.release_phase = match codes.release_phase {
-        0 => ReleasePhase::AtTime,
-        1 => ReleasePhase::Crest,
-        2 => ReleasePhase::Trough,
-        3 => ReleasePhase::MidRise,
-        4 => ReleasePhase::MidFall,
-        v => return Err(ModelError::new(format!("parameter 'disconnect.phase' = {} is not valid: use 0 (at disconnect.time), 1 (crest), 2 (trough), 3 (mid-rise) or 4 (mid-fall)", v))),
-    };
-    p.payout_mode = match codes.payout_mode {
-        0 => PayoutMode::Rate,
-        1 => PayoutMode::DriftFree,
-        v => return Err(ModelError::new(format!("parameter 'winch.payout_mode' = {} is not valid: use 0 (rate) or 1 (drift-free)", v))),
-    };
-    Ok(p)
-}
-
-/// A model built from the parameters as the host set them, in static equilibrium at `t_start`; a
-/// rejected parameter is named by its FMI variable.
-fn build(p: &Params, codes: Codes, t_start: f64) -> ModelResult<RiserPlatform> {
-    RiserPlatform::new(decode(p, codes)?, t_start).map_err(|e| ModelError::new(param_message(&e)))
-}
-
-/// A parameter error as the user knows the parameter, by its FMI variable.
-fn param_message(e: &ParamError) -> String {
-    let name = TABLE.variable_for_field(&e.field).unwrap_or(&e.field);
-    format!("parameter '{}' is not valid: {}", name, e.reason)
-}
-
-/// A model field as the FMI variable that sets it (for messages).
-fn fmi_name(field: &'static str) -> &'static str {
-    TABLE.variable_for_field(field).unwrap_or(field)
-}
-
-impl fmi2::table::TableModel for RiserFmu {
-    fn table() -> &'static Table<Self> {
-        &TABLE
+/// The checks of a restored model (after the inputs and the start time, which every table FMU
+/// checks finite): the model re-validated ([`RiserPlatform::check_restored`]: parameters within
+/// their bounds, derived data as the parameters give it, state sized and finite), built from the
+/// parameters and start time this instance holds, and its cached outputs finite. (Before
+/// initialisation the parameters are checked at fmi2ExitInitializationMode as usual.)
+fn check_restored(m: &RiserPlatform, p: &Params, start_time: f64, o: &Outputs) -> Result<(), String> {
+    m.check_restored().map_err(|e| match e {
+        RestoreError::Param(e) => TABLE.param_message(&e),
+        RestoreError::State(s) => s,
+    })?;
+    if bincode::serialize(p).ok() != bincode::serialize(m.params()).ok() || m.start_time().to_bits() != start_time.to_bits() {
+        return Err("the model's parameters or start time differ from the instance's".into());
     }
-    fn refresh(&mut self) -> ModelResult<()> {
-        self.lazy.update(self.inp, || build(&self.p, self.codes, self.start_time))
+    if o.reals().iter().any(|v| !v.is_finite()) || o.endstop_contacts < 0 {
+        return Err("a cached output is not finite".into());
     }
-    fn parameters_changed(&mut self) {
-        self.lazy.discard();
-    }
-    fn inputs_changed(&mut self) {
-        self.lazy.stale();
-    }
-}
-
-impl Model for RiserFmu {
-    fn model_description() -> ModelDescription {
-        let mut md = ModelDescription::co_simulation_fmu(
-            "riser_platform",
-            MODEL_IDENTIFIER,
-            "Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, docs/model.md section 3.",
-            env!("CARGO_PKG_VERSION"),
-        );
-        md.default_experiment = Some(DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) });
-        md.model_variables = TABLE.variables(&RiserFmu::instantiate("", ""));
-        md.finish_with_feedthrough(TABLE.feedthrough)
-    }
-
-    fn instantiate(_name: &str, _res: &str) -> Self {
-        let p = Params::default();
-        let codes = Codes {
-            sea: match p.sea {
-                SeaKind::Calm => 0,
-                SeaKind::Regular => 1,
-                SeaKind::Jonswap => 2,
-            },
-            coupling: if p.coupling == CouplingMode::Force { 1 } else { 0 },
-            payout_mode: if p.payout_mode == PayoutMode::DriftFree { 1 } else { 0 },
-            release_phase: 0,
-            n_components: p.n_components as i32,
-            n_segments: p.n_segments as i32,
-            spar_strips: p.spar_strips as i32,
-            n_lines: p.mooring.n_lines as i32,
-        };
-        RiserFmu {
-            p,
-            codes,
-            inp: Inputs::default(),
-            start_time: 0.0,
-            lazy: Lazy::new(Outputs::default()),
-        }
-    }
-
-    fmi2::table_access!();
-
-    fn enter_initialization(&mut self, start_time: f64, _stop: Option<f64>) -> ModelResult<()> {
-        self.start_time = start_time;
-        self.lazy.discard();
-        Ok(())
-    }
-
-    fn exit_initialization(&mut self) -> ModelResult<()> {
-        // Build from the final parameters (and report their errors here, as the standard wants).
-        self.lazy.discard();
-        fmi2::table::TableModel::refresh(self)
-    }
-
-    fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()> {
-        // errors name parameters by their FMI variables (e.g. the sub-step budget: solver.dt_internal)
-        self.lazy.model_for_step(self.inp)?.step(t, h).map_err(|e| ModelError::new(e.describe(&fmi_name)))
-    }
+    Ok(())
 }
 
 fmi2::export_fmu!(RiserFmu);

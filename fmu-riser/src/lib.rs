@@ -1,12 +1,20 @@
-//! riser_platform model (physics modules are added by issue 3).
+#![deny(unsafe_op_in_unsafe_fn)]
+//! `riser_platform`: waves, current, the spar platform with its catenary mooring, the lumped-mass
+//! riser with the LMRP, the winch wire standing in for the tensioner cylinder and the end-stop
+//! arrangement (docs/model.md §3). [`system`] couples the parts into the model; [`fmu`] is its
+//! variable table, which makes it an FMU.
 pub mod bop;
-pub mod platform;
-pub mod riser;
-pub mod standin;
-pub mod system;
-pub mod winch;
 pub mod current;
+pub mod fmu;
 pub mod mooring;
 pub mod mud;
+pub mod platform;
+pub mod riser;
+pub mod system;
 pub mod waves;
-pub mod fmu;
+pub mod winch;
+
+/// The stand-in tensioner of the unit tests (not part of the library).
+#[cfg(test)]
+#[path = "../tests/support/standin.rs"]
+mod standin;

@@ -32,7 +32,6 @@
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use std::fmt;
 
 /// Largest axial strain accepted in a solution (10 %, far beyond the ≈ 1 % at which steel chain
 /// breaks): a solution that needs more is reported as [`MooringError::OverStretched`].
@@ -42,11 +41,19 @@ pub const MAX_STRAIN: f64 = 0.1;
 const NEWTON_MAX_IT: u32 = 40;
 
 /// A mooring error (never a panic).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MooringError {
     /// A parameter or span is out of range or not finite; the text names it.
+    #[error("invalid mooring parameter: {0}")]
     InvalidParameter(String),
     /// The fairlead is farther from the anchor than the line can reach within [`MAX_STRAIN`].
+    #[error(
+        "mooring line over-stretched: spans X = {x_span:.3} m, Z = {z_span:.3} m need a strain of \
+         {:.2} % of the {length} m line (limit {:.0} %); the platform offset is too large or the \
+         line too short",
+        100.0 * strain,
+        100.0 * MAX_STRAIN
+    )]
     OverStretched {
         /// Horizontal span [m].
         x_span: f64,
@@ -59,46 +66,17 @@ pub enum MooringError {
     },
     /// The solver found no solution (should not happen for valid input; reported rather than
     /// hidden).
+    #[error("mooring catenary has no solution: {0}")]
     NoSolution(String),
     /// An error of line `index` of a spread.
+    #[error("mooring line {index}: {source}")]
     Line {
         /// Line index (0-based, line i at azimuth azimuth0 + 2π·i/n).
         index: usize,
         /// What went wrong.
+        #[source]
         source: Box<MooringError>,
     },
-}
-
-impl fmt::Display for MooringError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            MooringError::InvalidParameter(s) => write!(f, "invalid mooring parameter: {s}"),
-            MooringError::OverStretched {
-                x_span,
-                z_span,
-                length,
-                strain,
-            } => write!(
-                f,
-                "mooring line over-stretched: spans X = {x_span:.3} m, Z = {z_span:.3} m need a strain of \
-                 {:.2} % of the {length} m line (limit {:.0} %); the platform offset is too large or the \
-                 line too short",
-                100.0 * strain,
-                100.0 * MAX_STRAIN
-            ),
-            MooringError::NoSolution(s) => write!(f, "mooring catenary has no solution: {s}"),
-            MooringError::Line { index, source } => write!(f, "mooring line {index}: {source}"),
-        }
-    }
-}
-
-impl std::error::Error for MooringError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            MooringError::Line { source, .. } => Some(source.as_ref()),
-            _ => None,
-        }
-    }
 }
 
 /// Properties of one line.

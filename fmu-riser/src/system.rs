@@ -48,7 +48,6 @@ use crate::riser::{FluidPoint, RiserLine, RiserProps, RiserScratch};
 use crate::waves::{Ramp, Waves};
 use crate::winch::{endstop_energy, endstop_force, unstretched_length, wire_energy, wire_tension, ContactCounter};
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum CouplingMode {
@@ -285,18 +284,7 @@ impl Default for Params {
 }
 
 /// A parameter out of range: names the field and why.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ParamError {
-    pub field: String,
-    pub reason: String,
-}
-
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "parameter `{}`: {}", self.field, self.reason)
-    }
-}
-impl std::error::Error for ParamError {}
+pub use fmi2::ParamError;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum StepError {
@@ -352,31 +340,24 @@ impl StepError {
     }
 }
 
-impl fmt::Display for StepError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl std::fmt::Display for StepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // the message names parameters by field; the FMU names them by FMI variable (`describe`)
         f.write_str(&self.describe(&|field| field))
     }
 }
 impl std::error::Error for StepError {}
 
 /// Why a restored (deserialised) model was refused by [`RiserPlatform::check_restored`].
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RestoreError {
     /// A parameter is out of its bounds (or the model cannot be built from the parameters).
+    #[error("{0}")]
     Param(ParamError),
     /// The state is inconsistent with the parameters, mis-sized or not finite.
+    #[error("{0}")]
     State(String),
 }
-
-impl fmt::Display for RestoreError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            RestoreError::Param(e) => write!(f, "{e}"),
-            RestoreError::State(s) => write!(f, "{s}"),
-        }
-    }
-}
-impl std::error::Error for RestoreError {}
 
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct Inputs {
@@ -594,7 +575,7 @@ pub struct RiserPlatform {
 const SAFETY: f64 = 0.75;
 
 fn perr(field: &str, reason: impl Into<String>) -> ParamError {
-    ParamError { field: field.to_string(), reason: reason.into() }
+    ParamError::new(field, reason)
 }
 
 /// Smallest internal step [s]: for `dt_internal` set by hand and for the automatic step away from

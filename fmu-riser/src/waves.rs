@@ -22,24 +22,14 @@
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-use std::fmt;
 
 /// Invalid wave input (a constructor's `try_` variant or [`Waves::validate`]).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum WaveError {
     /// A parameter is out of range or not finite; the text names it and the valid range.
+    #[error("invalid wave parameter: {0}")]
     InvalidParameter(String),
 }
-
-impl fmt::Display for WaveError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            WaveError::InvalidParameter(s) => write!(f, "invalid wave parameter: {s}"),
-        }
-    }
-}
-
-impl std::error::Error for WaveError {}
 
 /// One linear wave component η = amplitude·cos(k·x − ω·t + phase).
 /// `k` must satisfy the dispersion relation ω² = g·|k|·tanh(|k|·h) (the constructors do this).

@@ -13,32 +13,48 @@ impl Fmu {
     fn new() -> Fmu {
         let guid = CString::new(RiserFmu::model_description().guid).unwrap();
         let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         let c = unsafe { fmi2Instantiate(c"riser".as_ptr(), fmi2CoSimulation, guid.as_ptr(), c"".as_ptr(), &cb, 0, 0) };
         assert!(!c.is_null());
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, -8.0, 0, 0.0) }, fmi2OK);
         Fmu(c)
     }
     fn msg(&self) -> String {
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         unsafe { fmi2::export::last_message::<RiserFmu>(self.0) }
     }
     fn set(&self, name: &str, v: f64) -> fmi2Status {
         let r = TABLE.real_vr(name).unwrap();
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         unsafe { fmi2SetReal(self.0, &r, 1, &v) }
     }
     fn get(&self, name: &str) -> f64 {
         let r = TABLE.real_vr(name).unwrap();
         let mut v = f64::NAN;
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         assert_eq!(unsafe { fmi2GetReal(self.0, &r, 1, &mut v) }, fmi2OK, "{}", self.msg());
         v
     }
     fn init(&self) -> fmi2Status {
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         assert_eq!(unsafe { fmi2EnterInitializationMode(self.0) }, fmi2OK);
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         unsafe { fmi2ExitInitializationMode(self.0) }
     }
 }
 
 impl Drop for Fmu {
     fn drop(&mut self) {
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         unsafe { fmi2FreeInstance(self.0) }
     }
 }
@@ -53,6 +69,8 @@ fn bad_parameters_name_the_fmi_variable() {
     }
     let f = Fmu::new();
     let r = TABLE.integer_vr("riser.n_segments").unwrap();
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &0) }, fmi2OK);
     assert_eq!(f.init(), fmi2Error);
     assert!(f.msg().contains("'riser.n_segments'"), "{}", f.msg());
@@ -66,9 +84,37 @@ fn negative_count_is_reported_as_given_not_clamped() {
     for name in ["riser.n_segments", "spar.strips", "mooring.n_lines", "waves.n_components"] {
         let f = Fmu::new();
         let r = TABLE.integer_vr(name).unwrap();
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &-5) }, fmi2OK);
         assert_eq!(f.init(), fmi2Error, "{name}");
         assert!(f.msg().contains(&format!("'{name}' = -5")), "{name}: {}", f.msg());
+    }
+}
+
+/// Regression (issue 13): `waves.seed` was cast before it was checked (`v as u32 as u64`), so a
+/// negative seed was silently taken as 2^32 - 5. It is now refused, as given.
+#[test]
+fn a_negative_wave_seed_is_refused_not_wrapped() {
+    let f = Fmu::new();
+    let r = TABLE.integer_vr("waves.seed").unwrap();
+    // SAFETY: the FMU's own function, on a handle it made, with pointers to locals.
+    assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &-5) }, fmi2OK);
+    assert_eq!(f.init(), fmi2Error);
+    assert!(f.msg().contains("'waves.seed' = -5 is not valid"), "{}", f.msg());
+}
+
+/// The variables the coupling contract (docs/model.md §3) names are all there.
+#[test]
+fn model_description_lists_the_contract_variables() {
+    let md = RiserFmu::model_description();
+    for name in [
+        "winch.payout_rate", "winch.payout", "disconnect", "winch.tension", "winch.accel", "platform.surge", "platform.heave",
+        "platform.pitch", "platform.accel_z", "riser.top_tension", "endstop.force", "lmrp.x", "lmrp.z", "lmrp.vz",
+        "lmrp.clearance", "connector.force", "ufj.angle", "lfj.angle", "wave.elevation", "disconnected",
+        "platform.hull_mass", "riser.stack_mass", "winch.tension_start",
+    ] {
+        assert!(md.variable(name).is_some(), "variable {} missing", name);
     }
 }
 
@@ -79,11 +125,15 @@ fn calculated_parameters_and_state_round_trip() {
     // the ballast balance of docs/reference-case.md: 966.0 t displaced less (wire + mooring)/g
     let hull = f.get("platform.hull_mass");
     assert!(hull > 8.0e5 && hull < 9.66e5, "{}", hull);
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     let step = |t: f64| assert_eq!(unsafe { fmi2DoStep(f.0, t, 1e-3, 1) }, fmi2OK, "{}", f.msg());
     for k in 0..200 {
         step(-8.0 + k as f64 * 1e-3);
     }
     let mut s: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2GetFMUstate(f.0, &mut s) }, fmi2OK);
     assert_eq!(f.set("winch.payout_rate", f64::NAN), fmi2Error);
     assert!(f.msg().contains("winch.payout_rate"), "{}", f.msg());
@@ -94,12 +144,16 @@ fn calculated_parameters_and_state_round_trip() {
     }
     let a = (f.get("winch.tension"), f.get("platform.heave"), f.get("riser.top_tension"));
     // The inputs are part of the saved state: restoring brings back payout rate 0, so set it again.
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2SetFMUstate(f.0, s) }, fmi2OK);
     assert_eq!(f.set("winch.payout_rate", 0.05), fmi2OK);
     for k in 0..300 {
         step(t1 + k as f64 * 1e-3);
     }
     assert_eq!((f.get("winch.tension"), f.get("platform.heave"), f.get("riser.top_tension")), a);
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, fmi2OK);
 }
 
@@ -134,22 +188,34 @@ impl Drop for Watchdog {
 
 impl Fmu {
     fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         unsafe { fmi2DoStep(self.0, t, h, 1) }
     }
     fn get_state(&self, s: &mut fmi2FMUstate) {
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         assert_eq!(unsafe { fmi2GetFMUstate(self.0, s) }, fmi2OK, "{}", self.msg());
     }
     fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         assert_eq!(unsafe { fmi2SerializedFMUstateSize(self.0, s, &mut n) }, fmi2OK, "{}", self.msg());
         let mut b = vec![0u8; n];
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         assert_eq!(unsafe { fmi2SerializeFMUstate(self.0, s, b.as_mut_ptr() as *mut fmi2Byte, n) }, fmi2OK, "{}", self.msg());
         b
     }
     fn deserialize(&self, b: &[u8], s: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         unsafe { fmi2DeSerializeFMUstate(self.0, b.as_ptr() as *const fmi2Byte, b.len(), s) }
     }
     fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+        // with pointers to locals valid for the lengths passed.
         unsafe { fmi2SetFMUstate(self.0, s) }
     }
 }
@@ -191,6 +257,8 @@ fn tiny_dt_internal_is_rejected_not_hang() {
     assert_eq!(f.set_state(s), fmi2OK, "{}", f.msg());
     assert_eq!(f.get("riser.top_tension"), before);
     assert_eq!(f.step(-8.0 + 1e-3, 1e-3), fmi2OK, "{}", f.msg());
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, fmi2OK);
 }
 
@@ -239,6 +307,8 @@ fn flipped_bit_in_serialized_state_is_rejected_not_hang() {
     let f = Fmu::new();
     // regular waves, so that the fluid samples are part of the state
     let r = TABLE.integer_vr("waves.kind").unwrap();
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &1) }, fmi2OK);
     assert_eq!(f.init(), fmi2OK, "{}", f.msg());
     let h = 1e-3;
@@ -303,6 +373,10 @@ fn flipped_bit_in_serialized_state_is_rejected_not_hang() {
     // the instance still works from the good state
     assert_eq!(f.set_state(s), fmi2OK, "{}", f.msg());
     assert_eq!(f.step(t, h), fmi2OK, "{}", f.msg());
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, fmi2OK);
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut r) }, fmi2OK);
 }

@@ -29,6 +29,8 @@ fn budget_in_place() -> bool {
     let guid = CString::new(M::model_description().guid).unwrap();
     let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
     let vr = riser_platform::fmu::TABLE.real_vr("solver.dt_internal").expect("solver.dt_internal");
+    // SAFETY: the FMU's own function, on a handle it made (or a null or unknown one it must refuse),
+    // with pointers to locals valid for the lengths passed.
     unsafe {
         let c = fmi2Instantiate(c"probe".as_ptr(), fmi2CoSimulation, guid.as_ptr(), c"".as_ptr(), &cb, 0, 0);
         assert!(!c.is_null());

@@ -1,52 +1,29 @@
-//! The `dat_tensioner` FMU: the variable table and the one export-macro call. Everything about FMI
-//! call order, pointers, panics and FMU state is in `fmi2::export`; the physics is in [`crate::model`].
+//! The `dat_tensioner` FMU: the variable table of [`Tensioner`]. Everything about FMI call order,
+//! pointers, panics and FMU state is in `fmi2::export`, the instance in `fmi2::table`; the
+//! physics is in [`crate::model`].
 
 use crate::model::{Inputs, Mode, Outputs, Params, Tensioner};
-use fmi2::description::{Causality::*, DefaultExperiment, ModelDescription, Variability::*};
-use fmi2::table::{Boolean, Feedthrough, Integer, Lazy, Physics, Real, Table};
-use fmi2::{Model, ModelError, ModelResult};
-use serde::{Deserialize, Serialize};
+use fmi2::description::DefaultExperiment;
+use fmi2::table::{Boolean, Feedthrough, Integer, Physics, Real, Table, TableFmu};
+use fmi2::{bool_input, bool_param, calculated, input, int_output, int_param, output, param, ModelError};
 
 pub const MODEL_IDENTIFIER: &str = "dat_tensioner";
 
-/// The FMU instance data: parameters and inputs as set by the host, the model once initialised.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct TensionerFmu {
-    p: Params,
-    /// `coupling.mode` as set (validated at fmi2ExitInitializationMode).
-    mode_raw: i32,
-    inp: Inputs,
-    lazy: Lazy<Tensioner, Outputs>,
-}
+/// The FMU instance.
+pub type TensionerFmu = TableFmu<Tensioner>;
 
 impl Physics for Tensioner {
+    type Params = Params;
     type Inputs = Inputs;
     type Outputs = Outputs;
-    fn set_inputs(&mut self, i: Inputs) {
-        Tensioner::set_inputs(self, i)
-    }
-    fn outputs(&self) -> Outputs {
-        Tensioner::outputs(self)
+    fn table() -> &'static Table<Self> {
+        &TABLE
     }
 }
 
-macro_rules! param {
-    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, field: stringify!($field), causality: Parameter, variability: Fixed, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.p.$field, set: Some(|f: &mut TensionerFmu, v| f.p.$field = v) }
-    };
-}
-macro_rules! output {
-    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, field: "", causality: Output, variability: Continuous, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.lazy.out().$field, set: None }
-    };
-}
-macro_rules! input {
-    ($name:literal, $unit:literal, $desc:literal, $field:ident) => {
-        Real { name: $name, field: "", causality: Input, variability: Continuous, unit: $unit, description: $desc, get: |f: &TensionerFmu| f.inp.$field, set: Some(|f: &mut TensionerFmu, v| f.inp.$field = v) }
-    };
-}
+fmi2::int_codes!(Mode { 0 => ForceIn: "force in, velocity out", 1 => VelocityIn: "velocity in, force out" });
 
-static REALS: &[Real<TensionerFmu>] = &[
+static REALS: &[Real<Tensioner>] = &[
     param!("cylinder.A_ann", "m2", "Annulus (gland-side, oil) area; default sized so that cylinder.force_start is the 374 kN static tension", a_ann),
     param!("cylinder.d_rod", "m", "Piston rod diameter", d_rod),
     param!("cylinder.stroke", "m", "Stroke S: rod extension y in [0, S], y = 0 fully retracted (cap-end stop)", stroke),
@@ -102,26 +79,18 @@ static REALS: &[Real<TensionerFmu>] = &[
     output!("endstop.force", "N", "End-stop contact force (positive pushes the rod out, at the cap end)", endstop_force),
     output!("arv.area", "m2", "Current ARV flow area", arv_area),
     output!("rod.force_out", "N", "Rod force the riser side must feel; kinematic-kinetic mode output", rod_force),
-    Real { name: "cylinder.force_start", field: "", causality: CalculatedParameter, variability: Fixed, unit: "N",
-        description: "Rod force that holds the piston at rest at y0 with the gas at its start state (the static wire tension)",
-        get: |f: &TensionerFmu| f.lazy.model().map_or(f64::NAN, |m| m.force_start()), set: None },
+    calculated!("cylinder.force_start", "N", "Rod force that holds the piston at rest at y0 with the gas at its start state (the static wire tension)", force_start),
 ];
 
-static INTEGERS: &[Integer<TensionerFmu>] = &[
-    Integer { name: "coupling.mode", field: "mode", causality: Parameter, variability: Fixed,
-        description: "Exchange direction: 0 = force in, velocity out (kinetic-kinematic, default); 1 = velocity in, force out (kinematic-kinetic)",
-        get: |f: &TensionerFmu| f.mode_raw, set: Some(|f: &mut TensionerFmu, v| f.mode_raw = v) },
-    Integer { name: "endstop.contacts", field: "", causality: Output, variability: Discrete,
-        description: "Number of end-stop contact episodes so far (both ends)", get: |f: &TensionerFmu| f.lazy.out().endstop_contacts, set: None },
+static INTEGERS: &[Integer<Tensioner>] = &[
+    int_param!("coupling.mode", "Exchange direction: 0 = force in, velocity out (kinetic-kinematic, default); 1 = velocity in, force out (kinematic-kinetic)", mode),
+    int_output!("endstop.contacts", "Number of end-stop contact episodes so far (both ends)", endstop_contacts),
 ];
 
-static BOOLEANS: &[Boolean<TensionerFmu>] = &[
-    Boolean { name: "oil.compressible", field: "oil_compressible", causality: Parameter, variability: Fixed, description: "Oil compressibility with bulk modulus oil.beta as an extra pressure state",
-        get: |f: &TensionerFmu| f.p.oil_compressible, set: Some(|f: &mut TensionerFmu, v| f.p.oil_compressible = v) },
-    Boolean { name: "arv.enabled", field: "arv_enabled", causality: Parameter, variability: Fixed, description: "Anti-recoil valve present (off in the paper's basic system)",
-        get: |f: &TensionerFmu| f.p.arv_enabled, set: Some(|f: &mut TensionerFmu, v| f.p.arv_enabled = v) },
-    Boolean { name: "arv.trigger", field: "", causality: Input, variability: Discrete, description: "ARV trigger: the valve starts closing when this becomes true (connect riser.disconnected)",
-        get: |f: &TensionerFmu| f.inp.arv_trigger, set: Some(|f: &mut TensionerFmu, v| f.inp.arv_trigger = v) },
+static BOOLEANS: &[Boolean<Tensioner>] = &[
+    bool_param!("oil.compressible", "Oil compressibility with bulk modulus oil.beta as an extra pressure state", oil_compressible),
+    bool_param!("arv.enabled", "Anti-recoil valve present (off in the paper's basic system)", arv_enabled),
+    bool_input!("arv.trigger", "ARV trigger: the valve starts closing when this becomes true (connect riser.disconnected)", arv_trigger),
 ];
 
 /// Direct feedthrough, from [`Tensioner::outputs`]: with force in (coupling.mode = 0) the
@@ -141,74 +110,25 @@ static FEEDTHROUGH: &[Feedthrough] = &[
 ];
 
 /// The variable table of the FMU.
-pub static TABLE: Table<TensionerFmu> = Table { reals: REALS, integers: INTEGERS, booleans: BOOLEANS, feedthrough: FEEDTHROUGH };
-
-fn mode_from(raw: i32) -> ModelResult<Mode> {
-    match raw {
-        0 => Ok(Mode::ForceIn),
-        1 => Ok(Mode::VelocityIn),
-        v => Err(ModelError::new(format!("parameter 'coupling.mode' = {} is not valid: use 0 (force in, velocity out) or 1 (velocity in, force out)", v))),
-    }
-}
-
-/// A model built from the parameters as the host set them (validated); a rejected parameter is named
-/// as the user knows it, by its FMI variable.
-fn build(p: &Params, mode_raw: i32) -> ModelResult<Tensioner> {
-    let mut p = p.clone();
-    p.mode = mode_from(mode_raw)?;
-    Tensioner::new(p).map_err(|e| {
-        let name = TABLE.variable_for_field(e.field).unwrap_or(e.field);
-        ModelError::new(format!("parameter '{}' = {} is not valid: {}", name, e.value, e.reason))
-    })
-}
-
-impl fmi2::table::TableModel for TensionerFmu {
-    fn table() -> &'static Table<Self> {
-        &TABLE
-    }
-    fn refresh(&mut self) -> ModelResult<()> {
-        self.lazy.update(self.inp, || build(&self.p, self.mode_raw))
-    }
-    fn parameters_changed(&mut self) {
-        self.lazy.discard();
-    }
-    fn inputs_changed(&mut self) {
-        self.lazy.stale();
-    }
-}
-
-impl Model for TensionerFmu {
-    fn model_description() -> ModelDescription {
-        let mut md = ModelDescription::co_simulation_fmu(
-            "dat_tensioner",
-            MODEL_IDENTIFIER,
-            "Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, docs/model.md section 2.",
-            env!("CARGO_PKG_VERSION"),
-        );
-        md.default_experiment = Some(DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) });
-        md.model_variables = TABLE.variables(&TensionerFmu::instantiate("", ""));
-        md.finish_with_feedthrough(TABLE.feedthrough)
-    }
-
-    fn instantiate(_name: &str, _res: &str) -> Self {
-        let p = Params::default();
-        // The inputs start at the static holding force, so the FMU is at rest if nobody sets them.
-        let inp = Tensioner::new(p.clone()).expect("the reference parameters are valid").inputs();
-        TensionerFmu { p, mode_raw: 0, inp, lazy: Lazy::new(Outputs::default()) }
-    }
-
-    fmi2::table_access!();
-
-    fn exit_initialization(&mut self) -> ModelResult<()> {
-        // Build from the final parameters (and report their errors here, as the standard wants).
-        self.lazy.discard();
-        fmi2::table::TableModel::refresh(self)
-    }
-
-    fn do_step(&mut self, _t: f64, h: f64) -> ModelResult<()> {
-        // The model validates its inputs and leaves its state unchanged on error.
-        self.lazy.model_for_step(self.inp)?.step(h).map_err(|e| ModelError::new(e.to_string()))
-    }
-}
+pub static TABLE: Table<Tensioner> = Table {
+    model_name: "dat_tensioner",
+    model_identifier: MODEL_IDENTIFIER,
+    description: "Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, docs/model.md section 2.",
+    version: env!("CARGO_PKG_VERSION"),
+    default_experiment: DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) },
+    reals: REALS,
+    integers: INTEGERS,
+    booleans: BOOLEANS,
+    vr_base: [0, 0, 0],
+    feedthrough: Some(FEEDTHROUGH),
+    build: |p, _t_start| Tensioner::new(p.clone()),
+    // The inputs start at the static holding force, so the FMU is at rest if nobody sets them.
+    start_inputs: |p| Tensioner::new(p.clone()).expect("the reference parameters are valid").inputs(),
+    set_inputs: Tensioner::set_inputs,
+    outputs: Tensioner::outputs,
+    // The model validates its inputs and leaves its state unchanged on error.
+    step: |m, _t, h| m.step(h).map_err(|e| ModelError::new(e.to_string())),
+    check_restored: None,
+};
 
 fmi2::export_fmu!(TensionerFmu);

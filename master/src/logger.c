@@ -2,7 +2,7 @@
  *
  * fmi2CallbackLogger is variadic (printf-style), which stable Rust cannot define. This shim
  * formats the message with vsnprintf and hands the finished text to the Rust sink
- * cosim_log_sink (src/import/log.rs). It also provides the memory callbacks (calloc/free). */
+ * cosim_log_sink (src/import/mod.rs). It also provides the memory callbacks (calloc/free). */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>

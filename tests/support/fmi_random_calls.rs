@@ -147,6 +147,7 @@ impl Driver {
             self.tally.slowest = (dt, format!("{what} -> {}", status_name(s)));
         }
         if s == fmi2Fatal && self.tally.fatal_messages.len() < 20 && !c.is_null() {
+            // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
             let m = unsafe { fmi2::export::last_message::<M>(c) };
             self.tally.fatal_messages.push(format!("{f}: {m}"));
         }
@@ -230,6 +231,7 @@ impl Driver {
         let c = self.insts[k].c;
         let mut t = f64::NAN;
         self.note(|| "fmi2GetRealStatus(fmi2LastSuccessfulTime)".into());
+        // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
         let s = unsafe { fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t) };
         self.status("fmi2GetRealStatus", s, c);
         if s == fmi2OK && t.is_finite() {
@@ -262,6 +264,7 @@ impl Driver {
         let cb_p: *const fmi2CallbackFunctions = if bad == 6 { std::ptr::null() } else { &cb };
         let res = if bad == 7 { c"file:///nonexistent/%ZZ".as_ptr() } else { c"".as_ptr() };
         self.note(|| format!("fmi2Instantiate(bad = {bad})"));
+        // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
         let c = unsafe { fmi2Instantiate(name_p, ty, guid, res, cb_p, self.rng.below(2) as i32, self.rng.below(2) as i32) };
         self.tally.calls += 1;
         self.progress.fetch_add(1, Ordering::Relaxed);
@@ -281,6 +284,7 @@ impl Driver {
     fn free(&mut self, k: usize) {
         let inst = self.insts.swap_remove(k);
         self.note(|| format!("fmi2FreeInstance ({} states held)", inst.states.len()));
+        // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
         unsafe { fmi2FreeInstance(inst.c) };
         self.tally.calls += 1;
         self.progress.fetch_add(1, Ordering::Relaxed);
@@ -337,6 +341,7 @@ impl Driver {
                 let stop_def = self.rng.below(2) as i32;
                 let stop = self.rng.pick(&[start + 10.0, start + 1e-3, start - 1.0, f64::NAN, f64::INFINITY, 1e300]);
                 self.note(|| format!("fmi2SetupExperiment(start {start}, stop {stop_def}:{stop})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetupExperiment(c, self.rng.below(2) as i32, tol, start, stop_def, stop) };
                 if self.status("fmi2SetupExperiment", s, c) == fmi2OK && start.is_finite() {
                     self.insts[k].start = start;
@@ -344,11 +349,13 @@ impl Driver {
             }
             3..=6 => {
                 self.note(|| "fmi2EnterInitializationMode".into());
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2EnterInitializationMode(c) };
                 self.status("fmi2EnterInitializationMode", s, c);
             }
             7..=10 => {
                 self.note(|| "fmi2ExitInitializationMode".into());
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2ExitInitializationMode(c) };
                 match self.status("fmi2ExitInitializationMode", s, c) {
                     fmi2OK => self.insts[k].phase = Phase::Stepping,
@@ -362,6 +369,7 @@ impl Driver {
                 let vals: Vec<f64> = vrs.iter().map(|&r| self.real_value(Self::var_of(&reals, r))).collect();
                 self.vars.real = reals;
                 self.note(|| format!("fmi2SetReal({vrs:?}, {vals:?})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetReal(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) };
                 self.status("fmi2SetReal", s, c);
             }
@@ -371,6 +379,7 @@ impl Driver {
                 self.vars.real = reals;
                 let mut out = vec![0.0; vrs.len()];
                 self.note(|| format!("fmi2GetReal({} refs)", vrs.len()));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetReal(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
                 self.status("fmi2GetReal", s, c);
             }
@@ -380,6 +389,7 @@ impl Driver {
                 let vals: Vec<i32> = vrs.iter().map(|&r| self.int_value(Self::var_of(&ints, r))).collect();
                 self.vars.integer = ints;
                 self.note(|| format!("fmi2SetInteger({vrs:?}, {vals:?})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetInteger(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) };
                 self.status("fmi2SetInteger", s, c);
             }
@@ -389,6 +399,7 @@ impl Driver {
                 self.vars.integer = ints;
                 let mut out = vec![0; vrs.len()];
                 self.note(|| format!("fmi2GetInteger({vrs:?})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetInteger(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
                 self.status("fmi2GetInteger", s, c);
             }
@@ -398,6 +409,7 @@ impl Driver {
                 self.vars.boolean = bools;
                 let vals: Vec<fmi2Boolean> = vrs.iter().map(|_| self.bool_value()).collect();
                 self.note(|| format!("fmi2SetBoolean({vrs:?}, {vals:?})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetBoolean(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) };
                 self.status("fmi2SetBoolean", s, c);
             }
@@ -407,6 +419,7 @@ impl Driver {
                 self.vars.boolean = bools;
                 let mut out = vec![0; vrs.len()];
                 self.note(|| format!("fmi2GetBoolean({vrs:?})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetBoolean(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
                 self.status("fmi2GetBoolean", s, c);
             }
@@ -416,9 +429,11 @@ impl Driver {
                 vrs.push(self.rng.next() as u32);
                 let mut out: Vec<fmi2String> = vec![std::ptr::null(); vrs.len()];
                 self.note(|| format!("fmi2GetString({vrs:?})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetString(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
                 self.status("fmi2GetString", s, c);
                 let vals: Vec<fmi2String> = vec![c"x".as_ptr(); vrs.len()];
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetString(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) };
                 self.status("fmi2SetString", s, c);
             }
@@ -426,12 +441,16 @@ impl Driver {
                 // null arrays: with n = 0 allowed, with n > 0 an error
                 let n = self.rng.below(2) * 3;
                 self.note(|| format!("get/set with null arrays, n = {n}"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetReal(c, std::ptr::null(), n, std::ptr::null_mut()) };
                 self.status("fmi2GetReal", s, c);
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetReal(c, std::ptr::null(), n, std::ptr::null()) };
                 self.status("fmi2SetReal", s, c);
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetInteger(c, std::ptr::null(), n, std::ptr::null()) };
                 self.status("fmi2SetInteger", s, c);
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetBoolean(c, std::ptr::null(), n, std::ptr::null_mut()) };
                 self.status("fmi2GetBoolean", s, c);
             }
@@ -440,6 +459,7 @@ impl Driver {
                 let h = self.step_size();
                 let tainted = self.insts[k].tainted.len();
                 self.note(|| format!("fmi2DoStep(t = {t}, h = {h:e}) ({tainted} tainted states held)"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2DoStep(c, t, h, self.rng.below(2) as i32) };
                 match self.status("fmi2DoStep", s, c) {
                     fmi2OK => {
@@ -455,22 +475,28 @@ impl Driver {
             }
             65 => {
                 self.note(|| "fmi2CancelStep / fmi2GetStatus family".into());
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2CancelStep(c) };
                 self.status("fmi2CancelStep", s, c);
                 let kind = self.rng.pick(&[fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated, -1, 99]);
                 let mut st = 0;
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetStatus(c, kind, if self.rng.chance(0.2) { std::ptr::null_mut() } else { &mut st }) };
                 self.status("fmi2GetStatus", s, c);
                 let mut b = 0;
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetBooleanStatus(c, kind, &mut b) };
                 self.status("fmi2GetBooleanStatus", s, c);
                 let mut i = 0;
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetIntegerStatus(c, kind, &mut i) };
                 self.status("fmi2GetIntegerStatus", s, c);
                 let mut r = 0.0;
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetRealStatus(c, kind, if self.rng.chance(0.2) { std::ptr::null_mut() } else { &mut r }) };
                 self.status("fmi2GetRealStatus", s, c);
                 let mut sp: fmi2String = std::ptr::null();
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetStringStatus(c, kind, &mut sp) };
                 self.status("fmi2GetStringStatus", s, c);
             }
@@ -479,6 +505,7 @@ impl Driver {
                 let overwrite = !self.insts[k].states.is_empty() && self.rng.chance(0.3);
                 let mut slot: fmi2FMUstate = if overwrite { self.insts[k].states[self.rng.below(self.insts[k].states.len())] } else { std::ptr::null_mut() };
                 self.note(|| format!("fmi2GetFMUstate(overwrite = {overwrite})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetFMUstate(c, &mut slot) };
                 if self.status("fmi2GetFMUstate", s, c) == fmi2OK {
                     let i = &mut self.insts[k];
@@ -488,6 +515,7 @@ impl Driver {
                     }
                 }
                 if self.rng.chance(0.05) {
+                    // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                     let s = unsafe { fmi2GetFMUstate(c, std::ptr::null_mut()) };
                     self.status("fmi2GetFMUstate", s, c);
                 }
@@ -510,6 +538,7 @@ impl Driver {
                     return;
                 }
                 self.note(|| format!("fmi2SetFMUstate({state:p})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetFMUstate(c, state) };
                 if self.status("fmi2SetFMUstate", s, c) == fmi2OK {
                     let corrupted = self.insts[k].tainted.contains(&(state as usize));
@@ -528,6 +557,7 @@ impl Driver {
                 };
                 let held = slot;
                 self.note(|| format!("fmi2FreeFMUstate({held:p})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2FreeFMUstate(c, &mut slot) };
                 if self.status("fmi2FreeFMUstate", s, c) == fmi2OK && !held.is_null() {
                     self.insts[k].tainted.remove(&(held as usize));
@@ -535,14 +565,17 @@ impl Driver {
                     if self.rng.chance(0.3) {
                         // use after free and double free: refused (nothing was allocated since)
                         self.note(|| format!("fmi2SetFMUstate / fmi2FreeFMUstate of the freed {held:p}"));
+                        // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                         let s = unsafe { fmi2SetFMUstate(c, held) };
                         assert_ne!(self.status("fmi2SetFMUstate", s, c), fmi2OK, "{}: a freed state was restored", self.spec.name);
                         let mut again = held;
+                        // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                         let s = unsafe { fmi2FreeFMUstate(c, &mut again) };
                         assert_ne!(self.status("fmi2FreeFMUstate", s, c), fmi2OK, "{}: a state was freed twice", self.spec.name);
                     }
                 }
                 if self.rng.chance(0.05) {
+                    // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                     let s = unsafe { fmi2FreeFMUstate(c, std::ptr::null_mut()) };
                     self.status("fmi2FreeFMUstate", s, c);
                 }
@@ -552,6 +585,7 @@ impl Driver {
                 let Some(&state) = self.insts[k].states.first() else { return };
                 let mut n = 0usize;
                 self.note(|| "fmi2SerializedFMUstateSize".into());
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SerializedFMUstateSize(c, state, &mut n) };
                 if self.status("fmi2SerializedFMUstateSize", s, c) != fmi2OK {
                     return;
@@ -562,6 +596,7 @@ impl Driver {
                 let mut buf = vec![0u8; size.max(1)];
                 let p = if r == 2 { std::ptr::null_mut() } else { buf.as_mut_ptr() as *mut fmi2Byte };
                 self.note(|| format!("fmi2SerializeFMUstate(size {size} of {n})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SerializeFMUstate(c, state, p, size) };
                 if self.status("fmi2SerializeFMUstate", s, c) == fmi2OK {
                     buf.truncate(size);
@@ -576,6 +611,7 @@ impl Driver {
                         self.insts[k].serialized.remove(0);
                     }
                 }
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SerializedFMUstateSize(c, state, std::ptr::null_mut()) };
                 self.status("fmi2SerializedFMUstateSize", s, c);
             }
@@ -599,6 +635,7 @@ impl Driver {
                 let null_buf = self.rng.chance(0.03);
                 self.note(|| format!("fmi2DeSerializeFMUstate({} bytes, corrupted = {corrupted})", bytes.len()));
                 let p = if null_buf { std::ptr::null() } else { bytes.as_ptr() as *const fmi2Byte };
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2DeSerializeFMUstate(c, p, bytes.len(), &mut slot) };
                 if self.status("fmi2DeSerializeFMUstate", s, c) == fmi2OK {
                     let i = &mut self.insts[k];
@@ -615,6 +652,7 @@ impl Driver {
             }
             87..=88 => {
                 self.note(|| "fmi2Reset".into());
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2Reset(c) };
                 if self.status("fmi2Reset", s, c) == fmi2OK {
                     self.insts[k].phase = Phase::Fresh;
@@ -623,6 +661,7 @@ impl Driver {
             }
             89..=90 => {
                 self.note(|| "fmi2Terminate".into());
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2Terminate(c) };
                 if self.status("fmi2Terminate", s, c) == fmi2OK {
                     self.insts[k].phase = Phase::Broken;
@@ -633,6 +672,7 @@ impl Driver {
                 let n = self.rng.below(5);
                 let p = if self.rng.chance(0.2) { std::ptr::null() } else { cats.as_ptr() };
                 self.note(|| format!("fmi2SetDebugLogging(n = {n})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetDebugLogging(c, self.rng.below(2) as i32, n, p) };
                 self.status("fmi2SetDebugLogging", s, c);
             }
@@ -643,11 +683,14 @@ impl Driver {
                 self.vars.real = reals;
                 let orders: Vec<i32> = vrs.iter().map(|_| self.rng.pick(&[1, 2, 0, -1, 3, i32::MAX])).collect();
                 self.note(|| format!("fmi2SetRealInputDerivatives({vrs:?}, {orders:?})"));
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetRealInputDerivatives(c, vrs.as_ptr(), vrs.len(), orders.as_ptr(), vals.as_ptr()) };
                 self.status("fmi2SetRealInputDerivatives", s, c);
                 let mut out = vec![0.0; vrs.len()];
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetRealOutputDerivatives(c, vrs.as_ptr(), vrs.len(), orders.as_ptr(), out.as_mut_ptr()) };
                 self.status("fmi2GetRealOutputDerivatives", s, c);
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetDirectionalDerivative(c, vrs.as_ptr(), vrs.len(), vrs.as_ptr(), vrs.len(), vals.as_ptr(), out.as_mut_ptr()) };
                 self.status("fmi2GetDirectionalDerivative", s, c);
             }
@@ -655,22 +698,29 @@ impl Driver {
                 // a null component everywhere
                 self.note(|| "calls on a null component".into());
                 let n = std::ptr::null_mut();
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2DoStep(n, 0.0, 1e-3, 0) };
                 self.status("fmi2DoStep", s, n);
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2EnterInitializationMode(n) };
                 self.status("fmi2EnterInitializationMode", s, n);
                 let mut v = 0.0;
                 let r = 0u32;
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2GetReal(n, &r, 1, &mut v) };
                 self.status("fmi2GetReal", s, n);
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2Reset(n) };
                 self.status("fmi2Reset", s, n);
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 unsafe { fmi2FreeInstance(n) };
             }
             95..=96 => self.life_cycle(k),
             _ => {
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let version = unsafe { std::ffi::CStr::from_ptr(fmi2GetVersion()) };
                 assert_eq!(version.to_bytes(), b"2.0");
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let types = unsafe { std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()) };
                 assert_eq!(types.to_bytes(), b"default");
                 self.tally.calls += 2;
@@ -684,6 +734,7 @@ impl Driver {
         let c = self.insts[k].c;
         if self.insts[k].phase == Phase::Broken {
             self.note(|| "fmi2Reset".into());
+            // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
             let s = unsafe { fmi2Reset(c) };
             if self.status("fmi2Reset", s, c) == fmi2OK {
                 self.insts[k].corrupted = false;
@@ -693,12 +744,15 @@ impl Driver {
             {
                 self.note(|| "setup + enter + exit".into());
                 let t0 = self.spec.start_time;
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2SetupExperiment(c, 0, 0.0, t0, 0, 0.0) };
                 if self.status("fmi2SetupExperiment", s, c) == fmi2OK {
                     self.insts[k].start = t0;
                 }
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2EnterInitializationMode(c) };
                 self.status("fmi2EnterInitializationMode", s, c);
+                // SAFETY: the FMU's own fmi2* functions on an instance it created (or a null one); each pointer is null or valid for the length passed, and the FMU must refuse the null ones.
                 let s = unsafe { fmi2ExitInitializationMode(c) };
                 self.insts[k].phase = if self.status("fmi2ExitInitializationMode", s, c) == fmi2OK { Phase::Stepping } else { Phase::Broken };
             }

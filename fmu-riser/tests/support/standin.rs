@@ -1,4 +1,5 @@
-//! A stand-in tensioner for tests and examples (not the DAT model): a piston of mass `m` on a
+//! A stand-in tensioner for the tests and examples of fmu-riser, included by path (not part of
+//! the library, not the DAT model): a piston of mass `m` on a
 //! linear gas spring, F_cyl(y) = F0 + k·(y − y0) pulling the rod in, viscous friction c, and a
 //! rigid cap-end stop at y = 0 (position clamp). Stepped explicitly with the wire tension of the
 //! riser side (Gauss–Seidel, riser first, as in the paper); its velocity is the payout rate.

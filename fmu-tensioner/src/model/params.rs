@@ -1,7 +1,6 @@
 //! Parameters of the DAT model (SI units throughout) and their validation.
 
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
 /// Exchange direction of the tensioner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -12,17 +11,9 @@ pub enum Mode {
     VelocityIn,
 }
 
-/// A parameter set that cannot be simulated: names the field and says why.
-#[derive(Clone, Debug, PartialEq, Error, Serialize, Deserialize)]
-#[error("tensioner parameter `{field}` = {value}: {reason}")]
-pub struct ParamError {
-    /// The `Params` field at fault.
-    pub field: &'static str,
-    /// Its value (for booleans/enums: 0/1).
-    pub value: f64,
-    /// What is wrong and what would be right.
-    pub reason: String,
-}
+/// A parameter set that cannot be simulated: names the field, its value and why (the shape every
+/// model of the project shares).
+pub use fmi2::ParamError;
 
 /// Every parameter of the DAT model, SI units. `Default` is the reference case of docs/model.md §5.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -257,11 +248,7 @@ impl Params {
     /// Checks every field; the error names the first bad field and says why.
     pub fn validate(&self) -> Result<(), ParamError> {
         fn err(field: &'static str, value: f64, reason: &str) -> Result<(), ParamError> {
-            Err(ParamError {
-                field,
-                value,
-                reason: reason.to_string(),
-            })
+            Err(ParamError::with_value(field, value, reason))
         }
         let positive: [(&'static str, f64); 26] = [
             ("a_ann", self.a_ann),

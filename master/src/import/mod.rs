@@ -925,6 +925,7 @@ impl Slave for Instance {
         self.check("fmi2GetString", s)?;
         Ok(raw
             .into_iter()
+            // SAFETY: fmi2GetString returned NUL-terminated strings, valid until the next call on the instance.
             .map(|p| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() })
             .collect())
     }

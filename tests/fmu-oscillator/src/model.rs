@@ -38,6 +38,8 @@ pub struct Params {
     pub e0: f64,
     /// A step that ends after this time fails (for testing a master's failure handling).
     pub fail_time: f64,
+    /// An unused flag (a Boolean parameter for tests).
+    pub verbose: bool,
 }
 
 impl Default for Params {
@@ -53,29 +55,21 @@ impl Default for Params {
             coupling_damping: 0.0,
             e0: 0.0,
             fail_time: 1e300,
+            verbose: false,
         }
     }
 }
 
-/// Errors from the model.
-#[derive(Clone, Debug, PartialEq)]
+/// Errors from the model's step.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ModelError {
-    /// A parameter is out of range; the string says which and why.
+    /// An argument is out of range; the string says which and why.
+    #[error("{0}")]
     BadParameter(String),
     /// The configured failure time was reached.
+    #[error("configured failure at t = {0} s (parameter fail_time)")]
     Failure(f64),
 }
-
-impl std::fmt::Display for ModelError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            ModelError::BadParameter(s) => write!(f, "{s}"),
-            ModelError::Failure(t) => write!(f, "configured failure at t = {t} s (parameter fail_time)"),
-        }
-    }
-}
-
-impl std::error::Error for ModelError {}
 
 /// The oscillator state: position, velocity and coupling-spring elongation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -146,12 +140,9 @@ pub fn expm(a: &[f64], n: usize) -> Vec<f64> {
 
 impl Oscillator {
     /// A new oscillator at its initial state, after checking the parameters.
-    pub fn new(params: Params) -> Result<Self, ModelError> {
+    pub fn new(params: Params) -> Result<Self, fmi2::ParamError> {
         if !(params.mass > 0.0 && params.mass.is_finite()) {
-            return Err(ModelError::BadParameter(format!(
-                "mass must be positive and finite, got {}",
-                params.mass
-            )));
+            return Err(fmi2::ParamError::with_value("mass", params.mass, "must be positive and finite"));
         }
         for (name, v) in [
             ("stiffness", params.stiffness),
@@ -163,7 +154,7 @@ impl Oscillator {
             ("e0", params.e0),
         ] {
             if !v.is_finite() {
-                return Err(ModelError::BadParameter(format!("{name} must be finite, got {v}")));
+                return Err(fmi2::ParamError::with_value(name, v, "must be finite"));
             }
         }
         Ok(Oscillator { x: params.x0, v: params.v0, e: params.e0, params, input: [0.0; 3] })
@@ -247,6 +238,11 @@ impl Oscillator {
     }
 
     /// Acceleration with the current input value.
+    /// The initial position (the calculated parameter `x_start`).
+    pub fn x_start(&self) -> f64 {
+        self.params.x0
+    }
+
     pub fn accel(&self) -> f64 {
         let p = &self.params;
         let u = self.input[0];

@@ -90,7 +90,7 @@ fn fmu() -> Result<()> {
     let mut build = cargo();
     build.args(["build", "--release", "--lib"]);
     for f in fmus::all() {
-        build.args(["-p", f.package, "--example", &format!("{}_md", f.id)]);
+        build.args(["-p", &f.package]);
     }
     run(&mut build)?;
     let root = root();
@@ -100,12 +100,8 @@ fn fmu() -> Result<()> {
         bail!("the FMU sources changed while the linux64 and win64 binaries were built, so they may differ; run `cargo xtask fmu` again");
     }
     for f in fmus::all() {
-        let exe = target.join("release").join("examples").join(format!("{}_md", f.id));
-        let out = Command::new(&exe).output().with_context(|| format!("running {}", exe.display()))?;
-        if !out.status.success() {
-            bail!("{} failed: {}", exe.display(), String::from_utf8_lossy(&out.stderr));
-        }
-        let xml_text = String::from_utf8(out.stdout)?;
+        let lib = target.join("release").join(format!("lib{}.{}", f.id, fmi2::package::library_extension()));
+        let xml_text = fmus::description_of(&lib)?;
         let md = ModelDescription::from_xml(&xml_text).with_context(|| format!("reading the generated description of {}", f.id))?;
         let problems = md.check();
         if !problems.is_empty() {
@@ -115,13 +111,12 @@ fn fmu() -> Result<()> {
         let committed = root.join("modelDescription").join(format!("{}.xml", f.id));
         std::fs::create_dir_all(committed.parent().unwrap())?;
         std::fs::write(&committed, &xml).with_context(|| format!("writing {}", committed.display()))?;
-        let lib = target.join("release").join(format!("lib{}.{}", f.id, fmi2::package::library_extension()));
         let out = target.join("fmu").join(format!("{}.fmu", f.id));
-        let extra: Vec<(String, Vec<u8>)> = match win64.iter().find(|(id, _)| id == f.id) {
+        let extra: Vec<(String, Vec<u8>)> = match win64.iter().find(|(id, _)| *id == f.id) {
             Some((_, dll)) => vec![(format!("binaries/win64/{}.dll", f.id), dll.clone())],
             None => vec![],
         };
-        fmi2::package::write_fmu(&out, &xml, &lib, f.id, &documentation(&md), &extra)?;
+        fmi2::package::write_fmu(&out, &xml, &lib, &f.id, &documentation(&md), &extra)?;
         let platforms = if extra.is_empty() { "linux64" } else { "linux64 + win64" };
         say(&format!("wrote {} ({platforms}) and {}", out.display(), committed.display()));
     }

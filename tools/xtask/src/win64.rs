@@ -132,7 +132,7 @@ pub fn build(toolchain: &Toolchain, target: &Path) -> Result<Vec<(String, PathBu
     let mut c = cargo_build(toolchain, &dir);
     c.arg("--lib");
     for f in fmus::all() {
-        c.args(["-p", f.package]);
+        c.args(["-p", &f.package]);
     }
     say(&format!("building the win64 DLLs with {}", toolchain.describe()));
     let st = c.status().with_context(|| format!("cannot start {:?}", c))?;
@@ -145,7 +145,7 @@ pub fn build(toolchain: &Toolchain, target: &Path) -> Result<Vec<(String, PathBu
         .map(|f| {
             let dll = release.join(format!("{}.dll", f.id));
             if dll.is_file() {
-                Ok((f.id.to_string(), dll))
+                Ok((f.id, dll))
             } else {
                 bail!("the win64 build wrote no {}", dll.display())
             }
@@ -219,7 +219,7 @@ pub fn source_fingerprint(root: &Path) -> Result<u64> {
     }
     let mut files = vec![root.join("Cargo.lock"), root.join("Cargo.toml")];
     for f in fmus::all() {
-        let krate = root.join(f.package);
+        let krate = f.dir;
         files.push(krate.join("Cargo.toml"));
         walk(&krate.join("src"), &mut files).with_context(|| format!("listing {}", krate.display()))?;
     }
