@@ -1,6 +1,8 @@
 """A second validator besides FMPy: FMU Manipulation Toolbox's `fmutool -check` (XSD conformity of
-modelDescription.xml against the FMI 2.0 schema, plus semantic checks) accepts both FMUs."""
+modelDescription.xml against the FMI 2.0 schema, plus semantic checks) accepts every FMU the
+project ships (one committed modelDescription/<id>.xml each)."""
 import os
+import pathlib
 import subprocess
 import sys
 
@@ -11,7 +13,10 @@ from conftest import fmu_path
 FMUTOOL = os.path.join(os.path.dirname(sys.executable), "fmutool")
 
 
-@pytest.mark.parametrize("name", ["dat_tensioner", "riser_platform"])
+SHIPPED = sorted(p.stem for p in (pathlib.Path(__file__).resolve().parents[2] / "modelDescription").glob("*.xml"))
+
+
+@pytest.mark.parametrize("name", SHIPPED)
 def test_fmutool_check_reports_no_problem(name, tmp_path):
     r = subprocess.run([FMUTOOL, "-input", fmu_path(name), "-check"], capture_output=True, text=True, cwd=tmp_path)
     out = r.stdout + r.stderr
