@@ -1,8 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="heave_source" guid="{33803e5e-abf1-4491-5a28-565092628110}" description="Regular heave motion with a smooth start (position, velocity, acceleration) and a force signal following it: a source to drive dat_tensioner alone. riser-cosim." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="heave_source" guid="{47b3dc17-3a87-3aab-ae09-51a3e2efbcda}" description="Regular heave motion with a smooth start (position, velocity, acceleration) and a force signal following it: a source to drive dat_tensioner alone. riser-cosim." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="heave_source" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
-    <Unit name="Hz"/>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
       <DisplayUnit name="kN" factor="0.001"/>

@@ -8,6 +8,7 @@ pub mod current;
 pub mod fmu;
 pub mod mooring;
 pub mod mud;
+pub mod params;
 pub mod platform;
 pub mod riser;
 pub mod system;

@@ -21,7 +21,7 @@
 //! (m_p + M_int)·ÿ = F_rod − M_int·a_rod + m_p·(g + a_plat) − F_cyl − F_fric(ẏ) + F_stop.
 //!
 //! # Numerics
-//! Dormand–Prince 5(4) with step-size control (max norm of the error scaled by
+//! Dormand–Prince 5(4) ([`super::dopri`]) with step-size control (max norm of the error scaled by
 //! `rel_tol`·(|x| + reference)), steps ≤ `h_max`, and event location: the end-stop force is a
 //! discrete mode (active or not) per end that is held fixed inside a sub-step, and a sub-step in
 //! which the mode condition "penetration > 0 and k·δ + d·δ̇ > 0" changes is cut back by bisection
@@ -32,6 +32,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use super::dopri;
 use super::params::{orifice_coefficient, reg_sq, reg_sq_inflow, Mode, ParamError, Params};
 
 /// Number of continuous states: y, v, T_L, T_H, p_o (compressible oil), x_acc (compressible oil).
@@ -503,99 +504,10 @@ impl Tensioner {
         (dx, e)
     }
 
-    /// One Dormand–Prince 5(4) step: (5th-order solution, error estimate).
-    fn dp_step(
-        &self,
-        t: f64,
-        x: &[f64; N],
-        h: f64,
-        active: [bool; 2],
-        k1_known: Option<&[f64; N]>,
-        stats: &mut Stats,
-    ) -> ([f64; N], [f64; N], [f64; N]) {
-        const C2: f64 = 1.0 / 5.0;
-        const C3: f64 = 3.0 / 10.0;
-        const C4: f64 = 4.0 / 5.0;
-        const C5: f64 = 8.0 / 9.0;
-        const A21: f64 = 1.0 / 5.0;
-        const A31: f64 = 3.0 / 40.0;
-        const A32: f64 = 9.0 / 40.0;
-        const A41: f64 = 44.0 / 45.0;
-        const A42: f64 = -56.0 / 15.0;
-        const A43: f64 = 32.0 / 9.0;
-        const A51: f64 = 19372.0 / 6561.0;
-        const A52: f64 = -25360.0 / 2187.0;
-        const A53: f64 = 64448.0 / 6561.0;
-        const A54: f64 = -212.0 / 729.0;
-        const A61: f64 = 9017.0 / 3168.0;
-        const A62: f64 = -355.0 / 33.0;
-        const A63: f64 = 46732.0 / 5247.0;
-        const A64: f64 = 49.0 / 176.0;
-        const A65: f64 = -5103.0 / 18656.0;
-        const B1: f64 = 35.0 / 384.0;
-        const B3: f64 = 500.0 / 1113.0;
-        const B4: f64 = 125.0 / 192.0;
-        const B5: f64 = -2187.0 / 6784.0;
-        const B6: f64 = 11.0 / 84.0;
-        const E1: f64 = 71.0 / 57600.0;
-        const E3: f64 = -71.0 / 16695.0;
-        const E4: f64 = 71.0 / 1920.0;
-        const E5: f64 = -17253.0 / 339200.0;
-        const E6: f64 = 22.0 / 525.0;
-        const E7: f64 = -1.0 / 40.0;
-
-        let comb = |ks: &[(&[f64; N], f64)]| -> [f64; N] {
-            let mut out = *x;
-            for i in 0..N {
-                let mut s = 0.0;
-                for (k, a) in ks {
-                    s += a * k[i];
-                }
-                out[i] += h * s;
-            }
-            out
-        };
-        let k1 = match k1_known {
-            Some(k) => *k,
-            None => {
-                stats.rhs_evals += 1;
-                self.eval(t, x, active).0
-            }
-        };
-        let k2 = self.eval(t + C2 * h, &comb(&[(&k1, A21)]), active).0;
-        let k3 = self
-            .eval(t + C3 * h, &comb(&[(&k1, A31), (&k2, A32)]), active)
-            .0;
-        let k4 = self
-            .eval(
-                t + C4 * h,
-                &comb(&[(&k1, A41), (&k2, A42), (&k3, A43)]),
-                active,
-            )
-            .0;
-        let k5 = self
-            .eval(
-                t + C5 * h,
-                &comb(&[(&k1, A51), (&k2, A52), (&k3, A53), (&k4, A54)]),
-                active,
-            )
-            .0;
-        let k6 = self
-            .eval(
-                t + h,
-                &comb(&[(&k1, A61), (&k2, A62), (&k3, A63), (&k4, A64), (&k5, A65)]),
-                active,
-            )
-            .0;
-        let xn = comb(&[(&k1, B1), (&k3, B3), (&k4, B4), (&k5, B5), (&k6, B6)]);
-        let k7 = self.eval(t + h, &xn, active).0;
-        stats.rhs_evals += 6;
-        let mut err = [0.0; N];
-        for i in 0..N {
-            err[i] =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-        }
-        (xn, err, k7)
+    /// One Dormand–Prince 5(4) step ([`dopri::step`]) of the model's right-hand side with the stop
+    /// modes held: (5th-order solution, error estimate, last stage).
+    fn dp_step(&self, t: f64, x: &[f64; N], h: f64, active: [bool; 2], k1_known: Option<&[f64; N]>, stats: &mut Stats) -> ([f64; N], [f64; N], [f64; N]) {
+        dopri::step(&mut |t, x| self.eval(t, x, active).0, t, x, h, k1_known, &mut stats.rhs_evals)
     }
 
     /// Max-norm of the error scaled by rel_tol·(max(|x|, |x_new|) + reference).
@@ -740,21 +652,11 @@ impl Tensioner {
             let en = self.error_norm(&self.x, &xn, &err);
             if !(en <= 1.0) {
                 stats.rejected += 1;
-                let fac = if en.is_finite() {
-                    (0.9 * en.powf(-0.2)).max(0.1)
-                } else {
-                    0.1
-                };
-                self.h_next = hh * fac;
+                self.h_next = hh * dopri::reject_factor(en);
                 continue;
             }
             // Step-size proposal for the next sub-step.
-            let fac = if en > 0.0 {
-                (0.9 * en.powf(-0.2)).clamp(0.2, 5.0)
-            } else {
-                5.0
-            };
-            let mut proposal = (hh * fac).min(self.p.h_max);
+            let mut proposal = (hh * dopri::accept_factor(en)).min(self.p.h_max);
             if hh < h_try {
                 // Cut short by the end of the step or a breakpoint, not by the error: the
                 // controller's step stays valid.
@@ -766,23 +668,14 @@ impl Tensioner {
             let (x_acc, h_acc) = if changed(self, &xn) {
                 // Locate the first switching instant in (0, hh] by bisection on the step length.
                 stats.events += 1;
-                let (mut lo, mut hi) = (0.0, hh);
-                let mut x_hi = xn;
-                while hi - lo > EVENT_TIME_TOL {
-                    let mid = 0.5 * (lo + hi);
-                    if !(mid > lo && mid < hi) {
-                        break;
-                    }
-                    let (xm, _, _) =
-                        self.dp_step(t_now, &self.x, mid, self.active, fsal.as_ref(), &mut stats);
-                    if changed(self, &xm) {
-                        hi = mid;
-                        x_hi = xm;
-                    } else {
-                        lo = mid;
-                    }
-                }
-                (x_hi, hi)
+                let this = &*self;
+                dopri::locate_switch(
+                    hh,
+                    xn,
+                    EVENT_TIME_TOL,
+                    |len| this.dp_step(t_now, &this.x, len, this.active, fsal.as_ref(), &mut stats).0,
+                    |xm| changed(this, xm),
+                )
             } else {
                 (xn, hh)
             };

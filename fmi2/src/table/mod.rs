@@ -12,6 +12,8 @@
 //! description ([`crate::export`]), and checks there whether the variable may be set; the table
 //! only maps the reference to its accessor.
 
+pub mod units;
+
 use crate::description::{self, Causality, DefaultExperiment, ModelDescription, ScalarVariable, Variability};
 use crate::export::{Model, ModelError, ModelResult};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
@@ -246,10 +248,7 @@ impl<M: Physics> Table<M> {
             }
         }
         md.model_variables = self.variables(&TableFmu::<M>::instantiate("", ""));
-        match self.feedthrough {
-            Some(f) => md.finish_with_feedthrough(f),
-            None => md.finish(),
-        }
+        md.finish_with(self.feedthrough, &units::known_unit)
     }
 
     /// Value reference of a Real by name (for tests and in-process drivers).
