@@ -1,4 +1,6 @@
 #![deny(unsafe_op_in_unsafe_fn)]
+// `!(x > 0.0)` is used on purpose: it is true for NaN, which `x <= 0.0` is not.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 //! FMI 2.0 in one place for the riser-cosim project.
 //!
 //! - [`abi`]: the C types and function-pointer typedefs of the standard's headers;

@@ -103,6 +103,14 @@ fn write_zip(
     Ok(())
 }
 
+/// Whether the crate in `manifest_dir` is one of the FMUs the project ships: a workspace crate
+/// outside `tests/` (test FMUs such as tests/fmu-oscillator are built by the tests only). The
+/// same rule picks the FMUs `cargo xtask fmu` packages (with a `cdylib` library) and the ones
+/// whose modelDescription.xml is committed.
+pub fn is_published_fmu_crate(manifest_dir: &std::path::Path) -> bool {
+    manifest_dir.parent().and_then(|p| p.file_name()) != Some(std::ffi::OsStr::new("tests"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,10 +160,3 @@ mod tests {
     }
 }
 
-/// Whether the crate in `manifest_dir` is one of the FMUs the project ships: a workspace crate
-/// outside `tests/` (test FMUs such as tests/fmu-oscillator are built by the tests only). The
-/// same rule picks the FMUs `cargo xtask fmu` packages (with a `cdylib` library) and the ones
-/// whose modelDescription.xml is committed.
-pub fn is_published_fmu_crate(manifest_dir: &std::path::Path) -> bool {
-    manifest_dir.parent().and_then(|p| p.file_name()) != Some(std::ffi::OsStr::new("tests"))
-}

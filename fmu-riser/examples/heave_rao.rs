@@ -9,6 +9,7 @@ mod standin;
 use standin::SpringTensioner;
 use riser_platform::system::{CouplingMode, Inputs, Params, RiserPlatform, SeaKind};
 
+#[allow(clippy::field_reassign_with_default)]
 fn main() {
     let mut p = Params::default();
     p.sea = SeaKind::Regular;

@@ -485,6 +485,7 @@ mod tests {
 
     /// Velocity-Verlet integration with some nodes fixed; `fluid` constant in time.
     /// Calls `obs(t, pos)` after each step.
+    #[allow(clippy::too_many_arguments)]
     fn run(
         line: &RiserLine,
         pos: &mut [[f64; 2]],

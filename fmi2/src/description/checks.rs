@@ -135,6 +135,8 @@ impl ModelDescription {
             }
             // FMPy's default for an input's initial is exact (FMI 2.0 Table 2.2.7 leaves it open)
             let init = v.effective_initial().or((v.causality == C::Input).then_some(Initial::Exact));
+            // the table of FMI 2.0 section 2.2.7, one legal combination per line
+            #[allow(clippy::match_like_matches_macro)]
             let legal = match (v.causality, v.variability, init) {
                 (C::Parameter, V::Fixed | V::Tunable, Some(Initial::Exact)) => true,
                 (C::CalculatedParameter, V::Fixed | V::Tunable, Some(Initial::Calculated | Initial::Approx)) => true,

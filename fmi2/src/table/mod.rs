@@ -106,13 +106,19 @@ macro_rules! int_codes {
     };
 }
 
+/// The setter of an input's derivative: (inputs, order, value).
+pub type DerivativeSetter<I> = fn(&mut I, usize, f64);
+
+/// The extra check of a restored model: (model, decoded parameters, start time, cached outputs).
+pub type RestoreCheck<M> = fn(&M, &<M as Physics>::Params, f64, &<M as Physics>::Outputs) -> Result<(), String>;
+
 /// How a Real row reaches its value.
 pub enum RealKind<M: Physics> {
     /// A fixed parameter (a field of the parameters).
     Param { get: fn(&M::Params) -> f64, set: fn(&mut M::Params, f64) },
     /// A continuous input; `der` sets its derivative of the given order (1..=`max_order`) for
     /// fmi2SetRealInputDerivatives. Setting the value starts a new polynomial (derivatives 0).
-    Input { get: fn(&M::Inputs) -> f64, set: fn(&mut M::Inputs, f64), der: Option<(u8, fn(&mut M::Inputs, usize, f64))> },
+    Input { get: fn(&M::Inputs) -> f64, set: fn(&mut M::Inputs, f64), der: Option<(u8, DerivativeSetter<M::Inputs>)> },
     /// A continuous output.
     Output { get: fn(&M::Outputs) -> f64 },
     /// A calculated parameter, read from the built model (NaN before).
@@ -199,7 +205,7 @@ pub struct Table<M: Physics> {
     /// Extra checks of a model restored by fmi2DeSerializeFMUstate against the decoded
     /// parameters, the start time and the cached outputs (the inputs and the start time are
     /// checked finite for every table FMU).
-    pub check_restored: Option<fn(&M, &M::Params, f64, &M::Outputs) -> Result<(), String>>,
+    pub check_restored: Option<RestoreCheck<M>>,
 }
 
 impl<M: Physics> Table<M> {
