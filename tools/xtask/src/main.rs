@@ -11,6 +11,7 @@
 //!   without a Windows toolchain
 //! - `demo`  `fmu`, build the master, run examples/waves-2m.ssd into out/waves-2m/, plot it
 //! - `study` the coupling study → docs/coupling-study.md (tools/study/study.py)
+//! - `kk`    the kinematic-kinetic system files examples/study/*-kk.ssd from examples/ (`kk.rs`)
 //! - `bench` the benchmarks → docs/benchmarks.md (tools/study/bench.py)
 //! - `interop` the FMUs and archives in the other tools that are installed, against cosim (`interop.rs`)
 
@@ -22,6 +23,7 @@ use std::process::Command;
 mod bench;
 mod fmus;
 mod interop;
+mod kk;
 mod rust_fmi;
 mod study;
 mod win64;
@@ -369,6 +371,7 @@ fn main() -> Result<()> {
         Some("demo") => demo(),
         Some("figures") => figures(),
         Some("study") => study::run(),
+        Some("kk") => kk::run(),
         Some("bench") => bench::run(),
         Some("interop") => interop::run(),
         Some("venv") => venv().map(|p| println!("{}", p.display())),
@@ -376,7 +379,7 @@ fn main() -> Result<()> {
             if let Some(t) = other {
                 eprintln!("xtask: unknown task '{t}'");
             }
-            eprintln!("usage: cargo xtask <fmu|ssp|test|windows|demo|figures|venv|study|bench|interop>\n  fmu   build and package the FMUs into target/fmu/ (linux64, and win64 where a Windows toolchain is installed)\n  windows  fmu + cosim.exe for Windows (target/win64/x86_64-pc-windows-gnu/release/)\n  ssp   pack target/ssp/*.ssp from examples/*.ssd with the FMUs already in target/fmu/ (no build)\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  figures  run the six scenarios and copy their plots to docs/img/\n  venv  create the Python venv with the pinned FMPy and print its python\n  study coupling study (docs/model.md §6) → docs/coupling-study.md, docs/img/study-*.png (--reuse: keep unchanged runs)\n  bench benchmarks of the five scenarios and the FMPy master → docs/benchmarks.md\n  interop  the FMUs and archives in libcosim, ecos, FMPy and OMSimulator (those found; OMSIMULATOR_PYTHON_PATH) against cosim");
+            eprintln!("usage: cargo xtask <fmu|ssp|test|windows|demo|figures|venv|study|kk|bench|interop>\n  fmu   build and package the FMUs into target/fmu/ (linux64, and win64 where a Windows toolchain is installed)\n  windows  fmu + cosim.exe for Windows (target/win64/x86_64-pc-windows-gnu/release/)\n  ssp   pack target/ssp/*.ssp from examples/*.ssd with the FMUs already in target/fmu/ (no build)\n  test  fmu + all Rust tests + the FMPy cross-check\n  demo  fmu + run examples/waves-2m.ssd into out/waves-2m/ with plots\n  figures  run the six scenarios and copy their plots to docs/img/\n  venv  create the Python venv with the pinned FMPy and print its python\n  study coupling study (docs/model.md §6) → docs/coupling-study.md, docs/img/study-*.png (--reuse: keep unchanged runs)\n  kk    write the kinematic-kinetic system files examples/study/*-kk.ssd from examples/*.ssd\n  bench benchmarks of the five scenarios and the FMPy master → docs/benchmarks.md\n  interop  the FMUs and archives in libcosim, ecos, FMPy and OMSimulator (those found; OMSIMULATOR_PYTHON_PATH) against cosim");
             std::process::exit(2)
         }
     }
