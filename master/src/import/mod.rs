@@ -297,8 +297,16 @@ pub mod tempdir {
     /// The prefixes of the directories `cosim` creates (an unpacked FMU, an unpacked .ssp).
     pub const PREFIXES: [&str; 2] = ["cosim-fmu", "cosim-ssp"];
 
+    /// An unpacked FMU or system archive: a directory made by the `tempfile` crate (removed on
+    /// drop) and listed in [`LIVE`] while it exists, or a directory someone else owns.
     #[derive(Debug)]
-    pub struct TempDir(PathBuf, bool);
+    pub struct TempDir(Inner);
+
+    #[derive(Debug)]
+    enum Inner {
+        Owned(tempfile::TempDir),
+        Borrowed(PathBuf),
+    }
 
     /// A short tag of this machine's boot and PID namespace: a process ID in a directory name
     /// means something only to processes with the same tag, so a sweep never mistakes another
@@ -314,46 +322,41 @@ pub mod tempdir {
         format!("{h:08x}")
     }
 
+    /// Length of the random part of a directory name (ASCII letters and digits, by `tempfile`).
+    const RANDOM_LEN: usize = 10;
+
     impl TempDir {
         /// Creates a fresh directory under the system temp dir, named
-        /// `<prefix>-<host tag>-<pid>-<nanos>-<n>`.
+        /// `<prefix>-<host tag>-<pid>-<random>`.
         pub fn new(prefix: &str) -> std::io::Result<TempDir> {
             let base = std::env::temp_dir();
             let tag = host_tag();
             SWEPT.call_once(|| {
                 sweep_stale(&base, &tag);
             });
-            let pid = std::process::id();
-            for i in 0..10_000u32 {
-                let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.subsec_nanos()).unwrap_or(0);
-                let p = base.join(format!("{prefix}-{tag}-{pid}-{nanos:08x}-{i}"));
-                match std::fs::create_dir(&p) {
-                    Ok(()) => {
-                        LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(p.clone());
-                        return Ok(TempDir(p, true));
-                    }
-                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-                    Err(e) => return Err(e),
-                }
-            }
-            Err(std::io::Error::other("cannot create a temporary directory"))
+            let dir = tempfile::Builder::new().prefix(&format!("{prefix}-{tag}-{}-", std::process::id())).rand_bytes(RANDOM_LEN).tempdir_in(&base)?;
+            LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(dir.path().to_path_buf());
+            Ok(TempDir(Inner::Owned(dir)))
         }
         /// A directory that someone else owns: used like a TempDir, but left in place on drop
         /// (the `--isolate` host opens the master's unpacked copy).
         pub fn borrowed(path: &Path) -> TempDir {
-            TempDir(path.to_path_buf(), false)
+            TempDir(Inner::Borrowed(path.to_path_buf()))
         }
         pub fn path(&self) -> &Path {
-            &self.0
+            match &self.0 {
+                Inner::Owned(d) => d.path(),
+                Inner::Borrowed(p) => p,
+            }
         }
     }
 
     impl Drop for TempDir {
         fn drop(&mut self) {
-            if self.1 {
-                let _ = std::fs::remove_dir_all(&self.0);
+            // the tempfile::TempDir field removes the directory after this
+            if let Inner::Owned(d) = &self.0 {
                 let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
-                live.retain(|p| p != &self.0);
+                live.retain(|p| p != d.path());
             }
         }
     }
@@ -402,15 +405,19 @@ pub mod tempdir {
         removed
     }
 
-    /// The process ID in a directory name of ours with this tag.
+    /// The process ID in a directory name of ours with this tag: `<pid>-<random>` as
+    /// [`TempDir::new`] names them, or `<pid>-<8 hex digits>-<n>` as cosim named them before it
+    /// used the `tempfile` crate.
     fn stale_pid(name: &str, tag: &str) -> Option<u32> {
         let rest = PREFIXES.iter().find_map(|p| name.strip_prefix(p)?.strip_prefix('-'))?;
         let rest = rest.strip_prefix(tag)?.strip_prefix('-')?;
-        let mut parts = rest.split('-');
-        let pid: u32 = parts.next()?.parse().ok()?;
-        let nanos = parts.next()?;
-        let n = parts.next()?;
-        let ok = parts.next().is_none() && nanos.len() == 8 && nanos.bytes().all(|b| b.is_ascii_hexdigit()) && n.parse::<u32>().is_ok();
+        let parts: Vec<&str> = rest.split('-').collect();
+        let pid: u32 = parts.first()?.parse().ok()?;
+        let ok = match parts[1..] {
+            [random] => random.len() == RANDOM_LEN && random.bytes().all(|b| b.is_ascii_alphanumeric()),
+            [nanos, n] => nanos.len() == 8 && nanos.bytes().all(|b| b.is_ascii_hexdigit()) && n.parse::<u32>().is_ok(),
+            _ => false,
+        };
         ok.then_some(pid)
     }
 
@@ -455,6 +462,24 @@ pub mod tempdir {
             assert_eq!(stale_pid("cosim-fmux-0a1b2c3d-4242-0000abcd-0", "0a1b2c3d"), None);
             assert_eq!(stale_pid("cosim-fmu-0a1b2c3d-x-0000abcd-0", "0a1b2c3d"), None);
             assert_eq!(stale_pid("important-0a1b2c3d-4242-0000abcd-0", "0a1b2c3d"), None);
+            // the names TempDir::new gives
+            assert_eq!(stale_pid("cosim-fmu-0a1b2c3d-4242-Ab3dE9xZ0q", "0a1b2c3d"), Some(4242));
+            assert_eq!(stale_pid("cosim-fmu-0a1b2c3d-4242-Ab3dE9xZ", "0a1b2c3d"), None, "random part too short");
+            assert_eq!(stale_pid("cosim-fmu-0a1b2c3d-4242-Ab3dE9x.0q", "0a1b2c3d"), None);
+        }
+
+        #[test]
+        fn a_temp_dir_is_named_for_the_sweep_listed_while_it_lives_and_removed_on_drop() {
+            let d = TempDir::new("cosim-fmu").unwrap();
+            let path = d.path().to_path_buf();
+            let name = path.file_name().unwrap().to_str().unwrap().to_string();
+            assert_eq!(stale_pid(&name, &host_tag()), Some(std::process::id()), "{name}");
+            assert!(path.is_dir() && LIVE.lock().unwrap().contains(&path));
+            drop(d);
+            assert!(!path.exists() && !LIVE.lock().unwrap().contains(&path));
+            let b = TempDir::borrowed(Path::new("/"));
+            drop(b);
+            assert!(Path::new("/").exists());
         }
 
         #[test]
