@@ -146,10 +146,12 @@ def direct_loop(a, args):
         d = json.loads(r.stdout.strip().splitlines()[-1])
         if best is None:
             best = d
+            best["cpu_max"] = d.get("cpu_seconds")
         else:
             best["wall_seconds"] = min(best["wall_seconds"], d["wall_seconds"])
             if d.get("cpu_seconds") is not None and best.get("cpu_seconds") is not None:
                 best["cpu_seconds"] = min(best["cpu_seconds"], d["cpu_seconds"])
+                best["cpu_max"] = max(best["cpu_max"], d["cpu_seconds"])
     return best
 
 
@@ -160,9 +162,21 @@ def use_perf(a):
 PERF_HZ = 4999
 
 
-def perf_profile(a, data, cmd, steps):
+def perf_profile(a, data, cmd, steps, repeat=1):
     """`perf record -g` of `cmd`, summarised: samples per (thread, library) and per (thread, library, function).
-    Each sample stands for 1/PERF_HZ s of CPU time. None when perf fails (no permission, no perf)."""
+    Each sample stands for 1/PERF_HZ s of CPU time. With `repeat`, the run whose stepping thread took the fewest
+    samples (the least disturbed by other work on the machine). None when perf fails (no permission, no perf)."""
+    best = None
+    for _ in range(repeat):
+        p = perf_profile_once(a, data, cmd, steps)
+        if p and (best is None or perf_sum(p) < perf_sum(best)):
+            best = p
+    if best and repeat > 1:
+        best["cmd"] += f" (the least disturbed of {repeat} runs)"
+    return best
+
+
+def perf_profile_once(a, data, cmd, steps):
     r = subprocess.run(["perf", "record", "-F", str(PERF_HZ), "-g", "-o", str(data), "--"] + cmd, capture_output=True, text=True, cwd=ROOT)
     if r.returncode != 0:
         print(f"bench: perf record failed: {r.stderr[-300:]}", file=sys.stderr)
@@ -282,6 +296,23 @@ def reference_fmus(a, work):
     return {"cosim": c, "direct": d, "direct_all": d_all, "cpu": cpu, "full": full, "full_cpu": full_cpu, "steps": steps, "h": h, "same": same, "perf": prof, "perf_parquet": prof_pq}
 
 
+def waves_pairs(a, work, pairs=5):
+    """waves-2m with full output and with four columns, one after the other, `pairs` times: each pair's runs meet
+    nearly the same load from other jobs. Per pair the ratios of the loop's wall and of its thread's CPU time."""
+    out = []
+    for _ in range(pairs):
+        pair = {}
+        for variant, extra in (("full output", []), ("4 columns", ["--vars", FOUR_COLUMNS])):
+            o = work / f"pairs-{variant.replace(' ', '-')}"
+            rc, wall, rss, err, cpu = timed_rusage([a.cosim, "run", str(ROOT / "examples" / "waves-2m.ssd"), "--output", str(o), "--quiet"] + extra, ROOT)
+            if rc != 0:
+                return out
+            st = json.loads((o / "run.json").read_text())["statistics"]
+            pair[variant] = (wall, st["wall_seconds"], st.get("loop_cpu_seconds"))
+        out.append(pair)
+    return out
+
+
 def waves_profiles(a, work):
     """perf profiles of waves-2m with full output and with four columns (what the full output costs, and where)."""
     if not use_perf(a):
@@ -290,7 +321,7 @@ def waves_profiles(a, work):
     for variant, extra in (("full output", []), ("4 columns", ["--vars", FOUR_COLUMNS])):
         tag = variant.replace(" ", "-")
         cmd = [a.cosim, "run", str(ROOT / "examples" / "waves-2m.ssd"), "--output", str(work / f"perf-waves-{tag}"), "--quiet"] + extra
-        out[variant] = perf_profile(a, work / f"perf-waves-{tag}.data", cmd, 88000)
+        out[variant] = perf_profile(a, work / f"perf-waves-{tag}.data", cmd, 88000, repeat=a.repeat)
     return out
 
 
@@ -351,6 +382,7 @@ def main():
     if "skipped" in ref:
         print(f"bench: Reference FMUs skipped: {ref['skipped']}", file=sys.stderr)
     wprof = waves_profiles(a, work)
+    wprof["pairs"] = waves_pairs(a, work)
     jac = {}
     for scheme in ("jacobi", "jacobi-parallel"):
         b = best_cosim_run(a, work / "jacobi" / scheme, ROOT / "examples" / "waves-2m.ssd", ["--scheme", scheme])
@@ -494,20 +526,24 @@ def write(a, rows, py, mach, osc=None, alone=(), jac=None, ref=None, wprof=None)
                   f"{vals['direct-threaded'][0]:.3f} ({vals['direct-threaded'][1]:.3f} in libc).\n")
             perf_table(w, pr.get("minimal"), "Oscillator pair, minimal recording")
             perf_table(w, pr.get("parquet"), "Oscillator pair, every variable in Parquet")
-        goal_min = ovh_cpu_mt is not None and ovh_cpu_mt <= 0.1
         pq_cpu = oc.get("full", {}).get("parquet")
         dall_cpu = osc["direct_all"].get("cpu_seconds")
         pq_ovh = (pq_cpu - dall_cpu) / n * 1e6 if pq_cpu is not None and dall_cpu is not None else None
-        goal_pq = pq_ovh is not None and pq_ovh <= 0.3
-        w("Goals (issue 14): ≤ 0.1 µs per step with minimal recording: "
-          f"**{'met' if goal_min else 'missed'}** by the CPU time against the threaded loop"
-          f"{f' ({ovh_cpu_mt:.3f} µs)' if ovh_cpu_mt is not None else ''}, "
-          f"**{'met' if ovh <= 0.1 else 'missed'}** by the wall-time difference ({ovh:.3f} µs; see the Reference FMUs below for FMUs "
-          "that do not allocate); ≤ 0.3 µs with every variable recorded in Parquet: "
-          f"**{'met' if goal_pq else 'missed'}** by the stepping thread's CPU time against the loop that reads the same "
-          "variables (what the FMUs cost to be read is theirs)"
-          + (f" ({pq_ovh:.3f} µs)" if pq_ovh is not None else "")
-          + ". The Parquet encoding and the file writes run on the writer thread, on the other core (its samples are the "
+        spreads = [(x["cpu_max"] - x["cpu_seconds"]) / n * 1e6 for x in (d, osc["direct_mt"], osc["direct_all"])
+                   if x.get("cpu_seconds") is not None and x.get("cpu_max") is not None]
+        spread = max(spreads) if spreads else None
+        verdict = lambda v, goal: "not resolved" if v is None or (spread is not None and spread > goal) else ("met" if v <= goal else "missed")
+        w(f"Goals (issue 14): ≤ 0.1 µs per step with minimal recording: **{verdict(ovh_cpu_mt, 0.1)}** by the CPU time "
+          f"against the threaded loop{f' ({ovh_cpu_mt:.3f} µs)' if ovh_cpu_mt is not None else ''}; ≤ 0.3 µs with every "
+          f"variable recorded in Parquet: **{verdict(pq_ovh, 0.3)}** by the stepping thread's CPU time against the loop "
+          "that reads the same variables (what the FMUs cost to be read is theirs)"
+          + (f" ({pq_ovh:.3f} µs)" if pq_ovh is not None else "") + ". "
+          + (f"This FMU cannot resolve a tenth of a microsecond here: the direct loops' own CPU time varied by up to "
+             f"{spread:.3f} µs per step between their {a.repeat} repeats in this run (an FMU that allocates 20 times a step "
+             "depends on the allocator's and the caches' state, and the other jobs on this machine share its caches), so "
+             "the goals are judged on the Reference FMUs below, whose steps cost a few nanoseconds and do not allocate. "
+             if spread is not None and spread > 0.1 else "")
+          + "The Parquet encoding and the file writes run on the writer thread, on the other core (its samples are the "
           "`results.parquet` rows of the profile above): they cost wall time only when no core is free for them.")
         w("")
         w("The doStep of this test FMU is not free (it computes a small matrix exponential, with heap allocations, about "
@@ -674,8 +710,27 @@ def write_full_vs_four(w, full, four, prof):
     w(f"| FMU get/set calls (run.json, sampled timers) [s] | {gs(fs):.3f} | {gs(ss):.3f} | {gs(fs) / max(gs(ss), 1e-9):.2f}× |")
     w(f"| observers: recording, bonds, criteria (run.json) [s] | {fs['observer_seconds']:.3f} | {ss['observer_seconds']:.3f} | {fs['observer_seconds'] / max(ss['observer_seconds'], 1e-9):.2f}× |")
     w("")
-    ratio = min(full["wall"] / four["wall"], fs["wall_seconds"] / ss["wall_seconds"])
-    w(f"Goal (issue 14) ≤ 1.05×: **{'met' if ratio <= 1.05 else 'missed'}** ({ratio:.2f}×, the better of the two wall ratios).\n")
+    pairs = prof.get("pairs") or []
+    if pairs:
+        import statistics
+        r = lambda k: [p["full output"][k] / p["4 columns"][k] for p in pairs if p["full output"][k] and p["4 columns"][k]]
+        med = {k: statistics.median(r(k)) for k in (0, 1, 2) if r(k)}
+        w(f"The same two runs one right after the other, {len(pairs)} times (each pair meets nearly the same load from "
+          "other jobs), ratio full / four columns per pair:\n")
+        w("| measure | ratios of the pairs | median |")
+        w("|---|---|---|")
+        for k, name in ((0, "process wall"), (1, "run loop wall"), (2, "stepping thread's CPU over the loop")):
+            if k in med:
+                w(f"| {name} | {', '.join(f'{x:.2f}' for x in r(k))} | {med[k]:.2f}× |")
+        w("")
+        ratio = med.get(1)
+        w(f"Goal (issue 14) ≤ 1.05×: **{'met' if ratio <= 1.05 else 'missed'}** by the median ratio of the run loop's wall "
+          f"time over the pairs ({ratio:.2f}×; process wall {med.get(0, float('nan')):.2f}×, stepping thread's CPU "
+          f"{med.get(2, float('nan')):.2f}×). The best-of-repeats table above takes each variant's best run at another "
+          "moment, so its ratio carries the load changes between them.\n")
+    else:
+        ratio = min(full["wall"] / four["wall"], fs["wall_seconds"] / ss["wall_seconds"])
+        w(f"Goal (issue 14) ≤ 1.05×: **{'met' if ratio <= 1.05 else 'missed'}** ({ratio:.2f}×, the better of the two wall ratios).\n")
     pf, p4 = prof.get("full output"), prof.get("4 columns")
     if pf and p4:
         w("Where the difference goes: both runs profiled (`perf record -g`), the samples of each thread and library "
@@ -694,6 +749,19 @@ def write_full_vs_four(w, full, four, prof):
             w(f"| {thread} | {dso_name(k[1])} | {a:.2f} | {b:.2f} | {a - b:+.2f} |")
         w(f"| all | all | {tot_f:.2f} | {tot_4:.2f} | {tot_f - tot_4:+.2f} |")
         w("")
+        main = pf["main"]
+        diff = lambda pred: sum(us(pf, k) - us(p4, k) for k in keys if pred(k))
+        fmu_libs = ("riser_platform.so", "dat_tensioner.so", "libm.so.6")
+        d_fmu = diff(lambda k: k[0] == main and k[1] in fmu_libs)
+        d_master = diff(lambda k: k[0] == main and k[1] == main)
+        d_rest = diff(lambda k: k[0] == main and k[1] not in fmu_libs and k[1] != main)
+        d_writer = diff(lambda k: k[0] != main)
+        w(f"Per communication step, full output costs the stepping thread {d_fmu + d_master + d_rest:+.2f} µs in these "
+          f"profiles: {d_fmu:+.2f} in the FMUs' libraries (with libm), {d_master:+.2f} in the master's code, {d_rest:+.2f} in "
+          f"the C library and the kernel; and {d_writer:+.2f} µs on the results writer's thread. run.json's sampled timers "
+          f"(the best-wall runs of the table) put the FMU get/set calls at {(gs(fs) - gs(ss)) / n * 1e6:+.2f} µs and the doSteps "
+          f"at {(ds(fs) - ds(ss)) / n * 1e6:+.2f} µs per step more. Single profiles of the two runs differ from run to run by "
+          "more than these differences when other jobs share the machine; each is the least disturbed of the repeats.\n")
         w("The rows of the FMUs' libraries are time in the FMUs' own code: with full output it answers an fmi2GetReal "
           "(and fmi2GetBoolean) for every recorded variable, about 50 values a step, as the get/set row above shows "
           "too; the master makes one grouped call per FMU and type for them and reads nothing twice (master/tests/observe.rs "
