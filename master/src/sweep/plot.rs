@@ -206,7 +206,7 @@ fn short(v: f64, unit: &str) -> String {
     let a = v.abs();
     let s = if a == 0.0 || !a.is_finite() {
         format!("{v}")
-    } else if a >= 1e4 || a < 1e-3 {
+    } else if !(1e-3..1e4).contains(&a) {
         format!("{v:.2e}")
     } else {
         let d = (2 - a.log10().floor() as i32).clamp(0, 6) as usize;
@@ -269,9 +269,13 @@ pub fn text(l: &Layout, cells: &[Cell]) -> String {
     s
 }
 
+/// One line of the envelope: the panel value (None: over every panel) and, per x, the largest
+/// passing y (None: even the smallest fails).
+pub type EnvelopeLine = (Option<String>, Vec<(f64, Option<f64>)>);
+
 /// The envelope: per panel value (and over all of them), per x, the largest y such that every
 /// cell at that x with a y up to it has completed and passes; None where the lowest fails.
-pub fn envelope(l: &Layout, cells: &[Cell]) -> Option<Vec<(Option<String>, Vec<(f64, Option<f64>)>)>> {
+pub fn envelope(l: &Layout, cells: &[Cell]) -> Option<Vec<EnvelopeLine>> {
     l.y.as_ref()?;
     let parse = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
     let xs = values(cells, |c| Some(c.x.clone()));
@@ -290,7 +294,7 @@ pub fn envelope(l: &Layout, cells: &[Cell]) -> Option<Vec<(Option<String>, Vec<(
         }
         best
     };
-    let mut out: Vec<(Option<String>, Vec<(f64, Option<f64>)>)> = Vec::new();
+    let mut out: Vec<EnvelopeLine> = Vec::new();
     for p in &panels {
         out.push((p.clone(), xs.iter().zip(&xv).map(|(x, v)| (*v, limit(x, Some(p)))).collect()));
     }
@@ -300,7 +304,7 @@ pub fn envelope(l: &Layout, cells: &[Cell]) -> Option<Vec<(Option<String>, Vec<(
     Some(out)
 }
 
-fn write_envelope_csv(l: &Layout, env: &[(Option<String>, Vec<(f64, Option<f64>)>)], path: &Path) -> std::io::Result<()> {
+fn write_envelope_csv(l: &Layout, env: &[EnvelopeLine], path: &Path) -> std::io::Result<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let yn = l.y.clone().unwrap_or_default();
     w.write_record([l.panel.clone().unwrap_or_else(|| "panel".into()), l.x.clone(), format!("largest {yn} passing")])?;
@@ -503,7 +507,7 @@ fn category(names: &[String], v: f64) -> String {
     names.get(k as usize).cloned().unwrap_or_default()
 }
 
-fn draw_envelope(l: &Layout, env: &[(Option<String>, Vec<(f64, Option<f64>)>)], top: f64, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
+fn draw_envelope(l: &Layout, env: &[EnvelopeLine], top: f64, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
     use plotters::prelude::*;
     let text_ok = font();
     let yname = l.y.clone().unwrap_or_default();
