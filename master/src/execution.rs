@@ -606,7 +606,7 @@ impl Initialized {
             }
             for (k, (h, b)) in bounds.iter().enumerate() {
                 let v = obs.as_f64(*h);
-                if !bound_seen[k] && !(v >= b.min && v <= b.max) {
+                if !bound_seen[k] && !(b.min..=b.max).contains(&v) {
                     bound_seen[k] = true;
                     trips.push(Trip {
                         monitor: "bound".into(),

@@ -176,7 +176,7 @@ mod tests {
         let allowed = PathBuf::from(std::env::var("SANDBOX_ALLOWED").unwrap());
         let readable = PathBuf::from(std::env::var("SANDBOX_READABLE").unwrap());
         let forbidden = PathBuf::from(std::env::var("SANDBOX_FORBIDDEN").unwrap());
-        let c = confine(&[readable.clone()], &[allowed.clone()]).unwrap();
+        let c = confine(std::slice::from_ref(&readable), std::slice::from_ref(&allowed)).unwrap();
         println!("CONFINED {c}");
         // writes: inside the write directory only
         std::fs::write(allowed.join("ok.txt"), b"x").expect("a write inside the write directory must work");

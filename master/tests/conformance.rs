@@ -121,7 +121,8 @@ const FREE_VR: u32 = 1000;
 fn the_other_fmpy_rules_are_enforced() {
     let dir = tempfile::tempdir().unwrap();
     let n = FREE_VR;
-    let cases: Vec<(&str, Box<dyn Fn(String) -> String>, Vec<&str>)> = vec![
+    type Defect<'a> = (&'a str, Box<dyn Fn(String) -> String>, Vec<&'a str>);
+    let cases: Vec<Defect> = vec![
         (
             "calculated-parameter-exact",
             Box::new(|s| replace_once(&s, r#"name="x_start" valueReference"#, r#"name="x_start" initial="exact" valueReference"#)),

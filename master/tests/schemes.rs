@@ -12,6 +12,7 @@
 //! - the iterated scheme converges to the fixed point in which the interface is the
 //!   interpolating polynomial through the converged end values: order 2 with p = 1,
 //!   order 3 with p = 2 (quadratic through t_n−1, t_n, t_n+1).
+//!
 //! The start-up steps lack history (p falls to 0, then 1); because the test system starts from
 //! rest in equilibrium for body 1, the exchanged signals start with zero slope and the start-up
 //! error is O(h³), which does not spoil order 3.

@@ -748,7 +748,7 @@ impl Coupling {
     pub fn run(
         &mut self,
         cfg: &RunConfig,
-        observer: &mut dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String>,
+        observer: &mut SlavesObserver<'_>,
     ) -> (RunStats, Result<(), RunError>) {
         self.run_any(cfg, &Watch::new(), ObserverFn::Slaves(observer))
     }
@@ -794,7 +794,7 @@ pub fn thread_cpu_seconds() -> Option<f64> {
     let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
     // SAFETY: clock_gettime writes one timespec into a valid, exclusively borrowed struct.
     let r = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    (r == 0).then(|| ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
+    (r == 0).then_some(ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
 }
 
 /// CPU time of the calling thread: not measured on this platform.
@@ -1000,7 +1000,7 @@ fn source_groups(sources: &[VarRef]) -> Vec<SourceGroup> {
 /// Reads the sources of every slave (or of `only_slave`) into `y`.
 fn read_sources(timed: &mut Timed<'_>, groups: &mut [SourceGroup], y: &mut [f64], only_slave: Option<usize>) -> Result<(), SlaveError> {
     for g in groups.iter_mut() {
-        if only_slave.is_none_or(|s| s == g.slave) {
+        if only_slave.map_or(true, |s| s == g.slave) {
             let (vrs, buf) = (&g.vrs, &mut g.buf);
             timed.call(g.slave, |s| s.get_real(vrs, buf))?;
             for (&k, &v) in g.idx.iter().zip(&g.buf) {
@@ -1012,9 +1012,12 @@ fn read_sources(timed: &mut Timed<'_>, groups: &mut [SourceGroup], y: &mut [f64]
 }
 
 /// What the step loop calls after initialization and after each communication step.
+/// An observer that reads the slaves itself.
+pub type SlavesObserver<'o> = dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String> + 'o;
+
 enum ObserverFn<'o> {
     /// The observer reads the slaves itself ([`Coupling::run`]).
-    Slaves(&'o mut dyn FnMut(StepInfo, &mut [Box<dyn Slave>]) -> Result<(), String>),
+    Slaves(&'o mut SlavesObserver<'o>),
     /// The observer reads the watched values only ([`Coupling::run_observed`]).
     Cached(&'o mut dyn FnMut(StepInfo, &Observation) -> Result<(), String>),
 }

@@ -234,7 +234,10 @@ pub fn write_table(path: &std::path::Path, headers: &[String], rows: &[Vec<Strin
 
 /// Reads a results file written by [`Sink`] (or any Parquet file of flat numeric and Boolean
 /// columns) into headers and numeric columns; the units from the metadata, when present.
-pub fn read(path: &std::path::Path) -> Result<(Vec<String>, Vec<Vec<f64>>, Option<serde_json::Map<String, serde_json::Value>>), String> {
+/// What [`read`] gives: the headers, one numeric column per header, the units (if recorded).
+pub type Table = (Vec<String>, Vec<Vec<f64>>, Option<serde_json::Map<String, serde_json::Value>>);
+
+pub fn read(path: &std::path::Path) -> Result<Table, String> {
     use parquet::file::reader::{FileReader, SerializedFileReader};
     use parquet::record::Field;
     let f = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -168,7 +168,7 @@ pub fn cells(l: &Layout, rows: &[BTreeMap<String, String>]) -> Vec<Cell> {
                 _ => None,
             };
             if let Some(n) = m.normalized(margin, pass) {
-                if c.worst.is_none_or(|(w, ..)| n < w) {
+                if c.worst.map_or(true, |(w, ..)| n < w) {
                     c.worst = Some((n, i, margin.unwrap_or(f64::NAN)));
                 }
             }
@@ -286,7 +286,7 @@ pub fn envelope(l: &Layout, cells: &[Cell]) -> Option<Vec<EnvelopeLine>> {
     let limit = |x: &str, p: Option<&Option<String>>| -> Option<f64> {
         let mut best = None;
         for y in &ys {
-            let here: Vec<&Cell> = cells.iter().filter(|c| c.x == x && c.y.as_deref().and_then(parse) == Some(*y) && p.is_none_or(|p| c.panel == *p)).collect();
+            let here: Vec<&Cell> = cells.iter().filter(|c| c.x == x && c.y.as_deref().and_then(parse) == Some(*y) && p.map_or(true, |p| c.panel == *p)).collect();
             if here.is_empty() || !here.iter().all(|c| c.passes() == Some(true)) {
                 break;
             }

@@ -556,7 +556,7 @@ impl Sweep {
                     }
                 }
             }
-            if rows.len().checked_mul(seeds.len()).is_none_or(|n| n > MAX_CASES) {
+            if rows.len().checked_mul(seeds.len()).map_or(true, |n| n > MAX_CASES) {
                 return Err(ctx.err("seeds", format!("the cases times the seeds are more than {MAX_CASES}")));
             }
             cols.push((var, target));
@@ -761,7 +761,7 @@ impl Sweep {
                     settings.push(Setting { name: name.clone(), target: target.clone(), value });
                 }
                 // the run settings of the case, resolved as `cosim run` resolves them
-                if shard.is_none_or(|(k, n)| cases.len() % n == k) {
+                if shard.map_or(true, |(k, n)| cases.len() % n == k) {
                     crate::execution::resolve(&sys, &super::run_options(&settings)).map_err(|e| format!("{}: case {id} ({}): {e}", path.display(), describe(&settings)))?;
                 }
                 let hash = case_hash(&base_digest, &settings);

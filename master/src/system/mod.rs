@@ -330,7 +330,8 @@ fn check_namespaces(root: &Element) -> Result<(), String> {
         }
     };
     // (element, namespace declarations in scope, parent's local name)
-    let mut stack: Vec<(&Element, Vec<(String, String)>, &str)> = vec![(root, Vec::new(), "")];
+    type Frame<'e> = (&'e Element, Vec<(String, String)>, &'e str);
+    let mut stack: Vec<Frame> = vec![(root, Vec::new(), "")];
     while let Some((el, mut scope, parent)) = stack.pop() {
         for (k, v) in &el.attrs {
             if k == "xmlns" {
@@ -821,7 +822,7 @@ impl LoadedSystem {
         // parameter links of the master annotation
         for d in &file.settings.parameter_links {
             let what = format!("<ParameterLink from=\"{}\" to=\"{}\">", d.from, d.to);
-            fn split<'a>(full: &'a str) -> Option<(&'a str, &'a str)> {
+            fn split(full: &str) -> Option<(&str, &str)> {
                 full.split_once('.')
             }
             let name_err = |full: &str| check(format!("{what}: '{full}' must be named instance.variable"));

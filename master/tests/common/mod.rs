@@ -126,7 +126,7 @@ pub fn system_links() -> Vec<Link> {
 /// z(t) = exp(A t) z(0) (matrix exponential to round-off).
 pub fn exact(t: f64) -> (f64, f64) {
     let n = 5;
-    let mut a = vec![0.0; 25];
+    let mut a = [0.0; 25];
     a[1] = 1.0; // ẋ1 = v1
     a[n] = -K1 / M1; // v̇1 = (−k1 x1 − kc e)/m1
     a[n + 4] = -KC / M1;
