@@ -300,6 +300,15 @@ fn test() -> Result<()> {
         _ => {}
     }
     run(cargo().args(["test", "--release", "--workspace", "--no-fail-fast"]))?;
+    // the lints stay clean (clippy from rustup's component; CI requires it)
+    if cargo().args(["clippy", "--version"]).output().map(|o| o.status.success()).unwrap_or(false) {
+        say("cargo clippy --workspace --all-targets (warnings are errors)");
+        run(cargo().args(["clippy", "--release", "--workspace", "--all-targets", "--", "-D", "warnings"]))?;
+    } else if std::env::var("RISER_COSIM_REQUIRE_CLIPPY").is_ok_and(|v| v == "1") {
+        anyhow::bail!("cargo clippy is not installed (rustup component add clippy) and RISER_COSIM_REQUIRE_CLIPPY=1");
+    } else {
+        say("cargo clippy is not installed (rustup component add clippy): the lint check is skipped");
+    }
     let rust_fmi = rust_fmi::build(&root(), &target)?;
     let py = venv()?;
     let root = root();
