@@ -403,7 +403,7 @@ def main():
     sweeps = None
     if not a.no_sweeps:
         # the sweep throughput (tools/study/bench_sweep.py: local and Dask, 1 and 2 workers)
-        r = subprocess.run([sys.executable, str(ROOT / "tools" / "study" / "bench_sweep.py"), "--repeat", "2"], capture_output=True, text=True,
+        r = subprocess.run([sys.executable, str(ROOT / "tools" / "study" / "bench_sweep.py")], capture_output=True, text=True,
                            env={**os.environ, "COSIM_BIN": a.cosim})
         if r.returncode == 0:
             sweeps = r.stdout.strip()

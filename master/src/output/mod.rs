@@ -5,7 +5,7 @@ pub mod parquet;
 pub mod plot;
 pub mod plotspec;
 
-use crate::algorithm::{Handle, Observation, StepInfo, Value, VarRef, VarType, Watch};
+use crate::algorithm::{Handle, Observation, StepInfo, VarRef, VarType, Watch};
 use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
@@ -497,20 +497,6 @@ impl Drop for Recorder {
     }
 }
 
-/// Shortest text that reads back to the same f64.
-pub fn format_f64(x: f64) -> String {
-    let mut b = ryu_like(x);
-    if b == "-0" {
-        b = "0".into();
-    }
-    b
-}
-
-fn ryu_like(x: f64) -> String {
-    // Rust's Display for f64 prints the shortest round-tripping decimal.
-    format!("{x}")
-}
-
 /// A power bond resolved to variable references, accumulating Σ h·(F_out·v_in − F_in·v_out).
 #[derive(Clone, Debug, Serialize)]
 pub struct BondAccumulator {
@@ -617,16 +603,6 @@ pub fn write_json(path: &Path, v: &serde_json::Value) -> std::io::Result<()> {
     r
 }
 
-/// Value as JSON.
-pub fn value_json(v: &Value) -> serde_json::Value {
-    match v {
-        Value::Real(x) => serde_json::json!(x),
-        Value::Integer(i) => serde_json::json!(i),
-        Value::Boolean(b) => serde_json::json!(b),
-        Value::String(s) => serde_json::json!(s),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -665,10 +641,20 @@ mod tests {
         assert_eq!(text(f64::NAN), "NaN");
     }
 
+    /// The hand-written quoting of text cells (RFC 4180) reads back through the csv crate.
     #[test]
-    fn floats_round_trip() {
-        for x in [0.1, -1.0 / 3.0, 1e-300, 12345.678] {
-            assert_eq!(format_f64(x).parse::<f64>().unwrap(), x);
+    fn text_cells_read_back_through_the_csv_crate() {
+        let cells = ["plain", "a,b", "say \"hi\"", "two\nlines", "cr\rhere", "", "\"", ",", "ünïcode, too"];
+        let mut out = Vec::new();
+        for (k, c) in cells.iter().enumerate() {
+            if k > 0 {
+                out.push(b',');
+            }
+            write_text(&mut out, c).unwrap();
         }
+        out.push(b'\n');
+        let mut rd = csv::ReaderBuilder::new().has_headers(false).from_reader(out.as_slice());
+        let rec = rd.records().next().unwrap().unwrap();
+        assert_eq!(rec.iter().collect::<Vec<_>>(), cells);
     }
 }
