@@ -580,7 +580,8 @@ def write(a, rows, py, mach, osc=None, alone=(), jac=None, ref=None, wprof=None)
         w("")
     if jac and len(jac) == 2:
         seq, par = jac["jacobi"], jac["jacobi-parallel"]
-        same = (ROOT / "target" / "bench" / "jacobi" / "jacobi" / "results.csv").read_bytes() == (ROOT / "target" / "bench" / "jacobi" / "jacobi-parallel" / "results.csv").read_bytes()
+        work = Path(a.work)
+        same = (work / "jacobi" / "jacobi" / "results.csv").read_bytes() == (work / "jacobi" / "jacobi-parallel" / "results.csv").read_bytes()
         w("## Parallel Jacobi on waves-2m\n")
         w("`--scheme jacobi-parallel` steps each instance on a thread of its own (`--scheme jacobi`: one after the "
           "other), full output, best of the repeats:\n")
