@@ -351,7 +351,7 @@ impl Execution {
                 let default = matches!(v.causality, Causality::Output | Causality::Input);
                 let chosen = if options.vars.is_empty() { default } else { v.causality != Causality::Independent && output::selected(&options.vars, &header) };
                 if chosen {
-                    let unit = v.unit().map(str::to_string).or_else(|| declared_type_unit(&f.description, v)).unwrap_or_default();
+                    let unit = unit_of(&f.description, v);
                     column_units.push((header.clone(), unit));
                     columns.push(Column { header, slave: i, vr: v.value_reference, ty: var_type(v) });
                 }
@@ -421,7 +421,7 @@ impl Execution {
                     Some(watch.add(crate::algorithm::VarRef { slave: w.slave, vr: w.var.value_reference }, VarType::Boolean))
                 }
             };
-            let unit = v.var.unit().map(str::to_string).or_else(|| declared_type_unit(&sys.fmus[v.slave].description, &v.var)).unwrap_or_default();
+            let unit = unit_of(&sys.fmus[v.slave].description, &v.var);
             criteria.add(c.clone(), value, condition, &unit);
         }
         let checks = sys
@@ -837,8 +837,13 @@ fn publish(staging: &Path, out_dir: &Path, complete: bool) -> std::io::Result<(P
     Ok((target, false))
 }
 
+/// The unit of a variable: its own, else its declared type's; empty when it has none.
+pub(crate) fn unit_of(md: &fmi2::description::ModelDescription, v: &fmi2::description::ScalarVariable) -> String {
+    v.unit().map(str::to_string).or_else(|| declared_type_unit(md, v)).unwrap_or_default()
+}
+
 /// The unit of a Real variable declared through its type definition (`declaredType`), if any.
-pub(crate) fn declared_type_unit(md: &fmi2::description::ModelDescription, v: &fmi2::description::ScalarVariable) -> Option<String> {
+fn declared_type_unit(md: &fmi2::description::ModelDescription, v: &fmi2::description::ScalarVariable) -> Option<String> {
     let fmi2::description::VarKind::Real(a) = &v.kind else { return None };
     let name = a.declared_type.as_deref()?;
     let t = md.type_definitions.iter().find(|t| t.name == name)?;

@@ -660,6 +660,11 @@ fn serve_runs_the_cases_it_is_given_and_answers_each() {
     assert_eq!(replies[3]["code"], 1);
     assert!(replies[3]["message"].as_str().unwrap().contains("not a case index (0 to 2)"));
     assert!(!out.join("cases").join("0002").exists());
+    // --list says which cases the folder holds done (the Dask client starts only the others)
+    let (code, listed, err) = cosim(&["sweep", f.to_str().unwrap(), "--list", "--output", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    let done: Vec<&str> = listed.lines().skip(1).map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert_eq!(done, ["true", "false", "true"], "{listed}");
     // the served records are those a local sweep writes: the collecting run runs only case 2
     let (code, _, err) = cosim(&["sweep", f.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
     assert_eq!(code, Some(0), "{err}");

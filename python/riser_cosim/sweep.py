@@ -49,33 +49,23 @@ def _cosim_path(cosim):
     return str(Path(cosim).resolve()) if os.sep in cosim else (shutil.which(cosim) or cosim)
 
 
-def list_cases(cosim, sweep):
-    """The cases of a sweep file as `cosim sweep --list` gives them: [(id, hash)]. Raises
+def list_cases(cosim, sweep, output, retry_failed=False):
+    """The cases of a sweep file as `cosim sweep --list` gives them: [(id, done)], `done` when
+    `output` already holds the case complete (cosim decides, by the case's content hash). Raises
     SweepFileError with cosim's message for a bad sweep file."""
-    r = subprocess.run([cosim, "sweep", sweep, "--list"], capture_output=True, text=True)
+    cmd = [cosim, "sweep", sweep, "--list", "--output", output] + (["--retry-failed"] if retry_failed else [])
+    r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         raise SweepFileError(r.stderr.strip() or f"cosim sweep --list exited {r.returncode}", r.returncode)
     import csv
     rows = list(csv.DictReader(io.StringIO(r.stdout)))
-    return [(row["case"], row["hash"]) for row in rows]
+    return [(row["case"], row["done"] == "true") for row in rows]
 
 
 class SweepFileError(Exception):
     def __init__(self, message, code=EXIT_ERROR):
         super().__init__(message)
         self.code = code
-
-
-def recorded(output, case, digest, retry_failed=False):
-    """Whether DIR/cases/<case>/run.json is complete for this content hash (as cosim decides)."""
-    try:
-        j = json.loads((Path(output) / "cases" / case / "run.json").read_text())
-    except (OSError, ValueError):
-        return False
-    sc = j.get("sweep_case") or {}
-    if sc.get("hash") != digest:
-        return False
-    return not (retry_failed and sc.get("status") == "failed")
 
 
 def _bundle(cosim, sweep):
@@ -257,11 +247,11 @@ def run(sweep, output, *, client=None, scheduler=None, local_workers=2, cosim="c
     output = str(Path(output).resolve())
     say = (lambda *a: None) if quiet else (lambda *a: print("riser-cosim-sweep:", *a, file=sys.stderr, flush=True))
     try:
-        cases = list_cases(cosim, sweep)
+        cases = list_cases(cosim, sweep, output, retry_failed)
     except SweepFileError as e:
         print(e, file=sys.stderr)
         return e.code
-    todo = [(k, c) for k, (c, h) in enumerate(cases) if not recorded(output, c, h, retry_failed)]
+    todo = [(k, c) for k, (c, done) in enumerate(cases) if not done]
     n = len(cases)
     own_cluster = own_client = None
     if client is None:

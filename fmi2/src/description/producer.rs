@@ -8,6 +8,20 @@ use super::*;
 /// (`crate::table::units::known_unit` is the project's).
 pub type UnitTable<'a> = &'a dyn Fn(&str) -> Option<(BaseUnit, Vec<DisplayUnit>)>;
 
+/// A variable of a producer's table with the attributes all types share.
+fn variable(name: &str, vr: u32, causality: Causality, variability: Variability, description: &str, kind: VarKind) -> ScalarVariable {
+    ScalarVariable {
+        name: name.into(),
+        value_reference: vr,
+        description: Some(description.into()),
+        causality,
+        variability,
+        initial: None,
+        can_handle_multiple_set_per_time_instant: None,
+        kind,
+    }
+}
+
 /// A Real variable for a producer's variable table.
 pub fn real(name: &str, vr: u32, causality: Causality, variability: Variability, unit: &str, start: Option<f64>, description: &str) -> ScalarVariable {
     let display_unit = match unit {
@@ -16,44 +30,18 @@ pub fn real(name: &str, vr: u32, causality: Causality, variability: Variability,
         "K" => Some("degC".to_string()),
         _ => None,
     };
-    ScalarVariable {
-        name: name.into(),
-        value_reference: vr,
-        description: Some(description.into()),
-        causality,
-        variability,
-        initial: None,
-        can_handle_multiple_set_per_time_instant: None,
-        kind: VarKind::Real(RealAttrs { unit: (!unit.is_empty()).then(|| unit.to_string()), display_unit, start, ..Default::default() }),
-    }
+    let attrs = RealAttrs { unit: (!unit.is_empty()).then(|| unit.to_string()), display_unit, start, ..Default::default() };
+    variable(name, vr, causality, variability, description, VarKind::Real(attrs))
 }
 
 /// An Integer variable for a producer's variable table.
 pub fn integer(name: &str, vr: u32, causality: Causality, variability: Variability, start: Option<i32>, description: &str) -> ScalarVariable {
-    ScalarVariable {
-        name: name.into(),
-        value_reference: vr,
-        description: Some(description.into()),
-        causality,
-        variability,
-        initial: None,
-        can_handle_multiple_set_per_time_instant: None,
-        kind: VarKind::Integer(IntegerAttrs { start, ..Default::default() }),
-    }
+    variable(name, vr, causality, variability, description, VarKind::Integer(IntegerAttrs { start, ..Default::default() }))
 }
 
 /// A Boolean variable for a producer's variable table.
 pub fn boolean(name: &str, vr: u32, causality: Causality, variability: Variability, start: Option<bool>, description: &str) -> ScalarVariable {
-    ScalarVariable {
-        name: name.into(),
-        value_reference: vr,
-        description: Some(description.into()),
-        causality,
-        variability,
-        initial: None,
-        can_handle_multiple_set_per_time_instant: None,
-        kind: VarKind::Boolean(BooleanAttrs { start, ..Default::default() }),
-    }
+    variable(name, vr, causality, variability, description, VarKind::Boolean(BooleanAttrs { start, ..Default::default() }))
 }
 
 impl ModelDescription {

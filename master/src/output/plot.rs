@@ -52,7 +52,8 @@ pub fn find_font() -> Option<PathBuf> {
 }
 
 /// Registers a font once; false when none is available (plots are then drawn without text).
-fn ensure_font() -> bool {
+/// `cosim plot` and the sweep's diagrams share it.
+pub fn ensure_font() -> bool {
     static OK: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *OK.get_or_init(|| match find_font().and_then(|p| std::fs::read(p).ok()) {
         Some(bytes) => {
@@ -60,7 +61,7 @@ fn ensure_font() -> bool {
             plotters::style::register_font("sans-serif", FontStyle::Normal, leaked).is_ok()
         }
         None => {
-            eprintln!("cosim plot: no TrueType font found (set COSIM_FONT, or install one, e.g. fonts-dejavu-core); drawing plots without text");
+            eprintln!("cosim: no TrueType font found (set COSIM_FONT, or install one, e.g. fonts-dejavu-core); drawing plots without text");
             false
         }
     })

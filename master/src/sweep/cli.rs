@@ -43,7 +43,8 @@ pub struct SweepArgs {
     /// Hide the progress bar and the summary lines
     #[arg(long)]
     pub quiet: bool,
-    /// Validate the sweep file and list the cases without running them
+    /// Validate the sweep file and list the cases without running them: their settings, content
+    /// hash and whether --output already holds them done (with --retry-failed, a failed one is not)
     #[arg(long)]
     pub list: bool,
     /// Validate the sweep file and print every file a case reads, one absolute path a line
@@ -162,12 +163,14 @@ pub fn main(a: &SweepArgs, interrupt: Arc<AtomicBool>) -> Result<Ended, String> 
         let mut w = csv::Writer::from_writer(std::io::stdout());
         let mut h = vec!["case".to_string()];
         h.extend(sweep.columns.iter().cloned());
-        h.push("hash".into());
+        h.extend(["hash".into(), "done".into()]);
         w.write_record(&h).map_err(|e| e.to_string())?;
         for c in &sweep.cases {
             let mut r = vec![c.id.clone()];
             r.extend(sweep.columns.iter().map(|n| c.get(n).map(|v| v.text()).unwrap_or_default()));
             r.push(c.hash.clone());
+            // whether the output folder already holds it (a rerun would skip it)
+            r.push(super::run::done_record(&out, c, a.retry_failed).is_some().to_string());
             w.write_record(&r).map_err(|e| e.to_string())?;
         }
         w.flush().map_err(|e| e.to_string())?;

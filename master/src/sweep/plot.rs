@@ -190,6 +190,13 @@ fn values(cells: &[Cell], f: impl Fn(&Cell) -> Option<String>) -> Vec<String> {
     v
 }
 
+/// The x values, the y values and the panel values of the cells, each in the order of first
+/// appearance (`[None]` for a y or panel the layout has not).
+fn axes(l: &Layout, cells: &[Cell]) -> (Vec<String>, Vec<Option<String>>, Vec<Option<String>>) {
+    let all = |on: bool, f: fn(&Cell) -> Option<String>| if on { values(cells, f).into_iter().map(Some).collect() } else { vec![None] };
+    (values(cells, |c| Some(c.x.clone())), all(l.y.is_some(), |c| c.y.clone()), all(l.panel.is_some(), |c| c.panel.clone()))
+}
+
 fn axis_name(l: &Layout, name: &str) -> String {
     match l.units.get(name).map(String::as_str) {
         Some("") | None => name.to_string(),
@@ -240,9 +247,7 @@ pub fn write_csv(l: &Layout, cells: &[Cell], path: &Path) -> std::io::Result<()>
 
 /// The table as text: per panel, one row per y value, one column per x value, passed/completed.
 pub fn text(l: &Layout, cells: &[Cell]) -> String {
-    let xs = values(cells, |c| Some(c.x.clone()));
-    let ys: Vec<Option<String>> = if l.y.is_some() { values(cells, |c| c.y.clone()).into_iter().map(Some).collect() } else { vec![None] };
-    let panels: Vec<Option<String>> = if l.panel.is_some() { values(cells, |c| c.panel.clone()).into_iter().map(Some).collect() } else { vec![None] };
+    let (xs, ys, panels) = axes(l, cells);
     let mut s = String::new();
     for p in &panels {
         if let (Some(pn), Some(pv)) = (&l.panel, p) {
@@ -278,11 +283,10 @@ pub type EnvelopeLine = (Option<String>, Vec<(f64, Option<f64>)>);
 pub fn envelope(l: &Layout, cells: &[Cell]) -> Option<Vec<EnvelopeLine>> {
     l.y.as_ref()?;
     let parse = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
-    let xs = values(cells, |c| Some(c.x.clone()));
+    let (xs, _, panels) = axes(l, cells);
     let mut ys: Vec<f64> = values(cells, |c| c.y.clone()).iter().map(|s| parse(s)).collect::<Option<Vec<_>>>()?;
     let xv: Vec<f64> = xs.iter().map(|s| parse(s)).collect::<Option<Vec<_>>>()?;
     ys.sort_by(f64::total_cmp);
-    let panels: Vec<Option<String>> = if l.panel.is_some() { values(cells, |c| c.panel.clone()).into_iter().map(Some).collect() } else { vec![None] };
     let limit = |x: &str, p: Option<&Option<String>>| -> Option<f64> {
         let mut best = None;
         for y in &ys {
@@ -349,14 +353,6 @@ pub fn write_all(dir: &Path, l: &Layout, into: &Path) -> Result<Written, String>
     Ok(Written { files, text: text(l, &cells) })
 }
 
-fn font() -> bool {
-    static OK: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *OK.get_or_init(|| match crate::output::plot::find_font().and_then(|p| std::fs::read(p).ok()) {
-        Some(bytes) => plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, Box::leak(bytes.into_boxed_slice())).is_ok(),
-        None => false,
-    })
-}
-
 /// The colour of a normalized margin: red below 0 (deeper for more), green above.
 fn colour(n: Option<f64>) -> plotters::style::RGBColor {
     use plotters::style::RGBColor;
@@ -375,10 +371,8 @@ const CELL_H: u32 = 54;
 
 fn draw_panels(l: &Layout, cells: &[Cell], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
     use plotters::prelude::*;
-    let text_ok = font();
-    let xs = values(cells, |c| Some(c.x.clone()));
-    let ys: Vec<Option<String>> = if l.y.is_some() { values(cells, |c| c.y.clone()).into_iter().map(Some).collect() } else { vec![None] };
-    let panels: Vec<Option<String>> = if l.panel.is_some() { values(cells, |c| c.panel.clone()).into_iter().map(Some).collect() } else { vec![None] };
+    let text_ok = crate::output::plot::ensure_font();
+    let (xs, ys, panels) = axes(l, cells);
     let per_row = panels.len().min(3) as u32;
     let panel_rows = panels.len().div_ceil(3) as u32;
     let (pw, ph) = (110 + CELL_W * xs.len() as u32, 110 + CELL_H * ys.len() as u32);
@@ -509,7 +503,7 @@ fn category(names: &[String], v: f64) -> String {
 
 fn draw_envelope(l: &Layout, env: &[EnvelopeLine], top: f64, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
     use plotters::prelude::*;
-    let text_ok = font();
+    let text_ok = crate::output::plot::ensure_font();
     let yname = l.y.clone().unwrap_or_default();
     let all: Vec<f64> = env.iter().flat_map(|(_, p)| p.iter().map(|q| q.0)).collect();
     let (x0, x1) = (all.iter().cloned().fold(f64::INFINITY, f64::min), all.iter().cloned().fold(f64::NEG_INFINITY, f64::max));

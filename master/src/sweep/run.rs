@@ -75,6 +75,12 @@ fn recorded(dir: &Path, hash: &str) -> Option<serde_json::Value> {
     (v["sweep_case"]["hash"].as_str() == Some(hash)).then_some(v)
 }
 
+/// The record of case `c` in `out` if it counts as done: complete, with the case's hash, and
+/// not a failed one that `retry_failed` runs again.
+pub fn done_record(out: &Path, c: &Case, retry_failed: bool) -> Option<serde_json::Value> {
+    recorded(&case_dir(out, c), &c.hash).filter(|j| !(retry_failed && j["sweep_case"]["status"] == "failed"))
+}
+
 /// Runs one case into its folder and returns its run.json (with the `sweep_case` record).
 fn run_case(sweep: &Sweep, case: &Case, out: &Path, keep_results: bool) -> serde_json::Value {
     let dir = case_dir(out, case);
@@ -207,9 +213,9 @@ pub fn serve(sweep: &Sweep, out: &Path, keep_results: bool, retry_failed: bool, 
             None => serde_json::json!({"index": text, "case": null, "status": "", "message": format!("'{text}' is not a case index (0 to {})", sweep.cases.len().saturating_sub(1)), "code": 1, "ran": false}),
             Some(k) => {
                 let c = &sweep.cases[k];
-                let (j, ran) = match recorded(&case_dir(out, c), &c.hash) {
-                    Some(j) if !(retry_failed && j["sweep_case"]["status"] == "failed") => (j, false),
-                    _ => (run_case(sweep, c, out, keep_results), true),
+                let (j, ran) = match done_record(out, c, retry_failed) {
+                    Some(j) => (j, false),
+                    None => (run_case(sweep, c, out, keep_results), true),
                 };
                 let sc = &j["sweep_case"];
                 let status = sc["status"].as_str().unwrap_or("failed");
@@ -340,11 +346,11 @@ pub fn run(sweep: &Sweep, o: &Options) -> Result<Outcome, String> {
     let mut done: BTreeMap<String, serde_json::Value> = BTreeMap::new();
     let mut todo: Vec<usize> = Vec::new();
     for (k, c) in sweep.cases.iter().enumerate() {
-        match recorded(&case_dir(out, c), &c.hash) {
-            Some(j) if !(o.retry_failed && j["sweep_case"]["status"] == "failed") => {
+        match done_record(out, c, o.retry_failed) {
+            Some(j) => {
                 done.insert(c.id.clone(), j);
             }
-            _ => todo.push(k),
+            None => todo.push(k),
         }
     }
     if let Some((k, n)) = o.shard {

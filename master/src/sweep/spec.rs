@@ -256,7 +256,7 @@ impl Ctx<'_> {
         let Some((inst, var)) = name.split_once('.') else { return String::new() };
         let Some(i) = self.sys.components.iter().position(|c| c.name == inst) else { return String::new() };
         let md = &self.descriptions[i];
-        md.variable(var).and_then(|v| v.unit().map(str::to_string).or_else(|| crate::execution::declared_type_unit(md, v))).unwrap_or_default()
+        md.variable(var).map(|v| crate::execution::unit_of(md, v)).unwrap_or_default()
     }
 
     /// A TOML value for a setting of `target`.
