@@ -380,3 +380,41 @@ fn flipped_bit_in_serialized_state_is_rejected_not_hang() {
     // with pointers to locals valid for the lengths passed.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut r) }, fmi2OK);
 }
+
+/// Regression (issue 8): a master that adds its steps up (`time += h`, as FMPy, ecos and
+/// OMSimulator do) passes communication points some 1e-11 s off the grid that a master counting
+/// steps (cosim, libcosim) passes. The waves were evaluated at that time, so the two masters got
+/// answers that differed in the last bits, and waves-3.5m's end-stop hits made 1e-3 of the wire
+/// tension of it. The FMU now evaluates its forcing on a 1 ns grid: both clocks must give
+/// bit-identical outputs.
+#[test]
+fn a_master_that_adds_up_its_steps_gets_the_answer_of_one_that_counts_them() {
+    let (t0, h, n) = (-8.0, 1e-3, 4000);
+    let counted = Fmu::new();
+    let summed = Fmu::new();
+    for f in [&counted, &summed] {
+        assert_eq!(f.set("waves.height", 3.5), fmi2OK);
+        let r = TABLE.integer_vr("waves.kind").unwrap();
+        // SAFETY: the FMU's own function, on a handle it made, with pointers to locals.
+        assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &1) }, fmi2OK);
+        assert_eq!(f.init(), fmi2OK, "{}", f.msg());
+    }
+    let outputs = ["winch.tension", "winch.accel", "platform.accel_z", "riser.top_tension"];
+    let mut t_sum = t0;
+    let mut off_grid = 0;
+    for k in 0..n {
+        let t_count = t0 + k as f64 * h;
+        off_grid += usize::from(t_sum != t_count);
+        for (f, t) in [(&counted, t_count), (&summed, t_sum)] {
+            // SAFETY: the FMU's own function, on a handle it made.
+            assert_eq!(unsafe { fmi2DoStep(f.0, t, h, 1) }, fmi2OK, "{}", f.msg());
+        }
+        for name in outputs {
+            let (a, b) = (counted.get(name), summed.get(name));
+            assert_eq!(a.to_bits(), b.to_bits(), "{name} at step {k}: counted clock {a}, summed clock {b}");
+        }
+        t_sum += h;
+    }
+    // the test means something only if the two clocks really parted
+    assert!(off_grid > n / 2, "the summed clock left the grid at only {off_grid} of {n} steps");
+}

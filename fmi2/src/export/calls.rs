@@ -256,6 +256,22 @@ pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Sta
     guard(inst, "fmi2GetRealOutputDerivatives", mask::ANY, |i| i.reject("fmi2GetRealOutputDerivatives", "not supported (maxOutputDerivativeOrder=\"0\")"))
 }
 
+/// The communication point as the model sees it: `t` rounded to the nearest nanosecond.
+///
+/// Masters keep time in two ways. cosim and libcosim count whole steps (start + k·h, or integer
+/// nanoseconds); FMPy, ecos and OMSimulator add the step up (`time += h`), so after 80 000 steps of
+/// 1 ms their clock is some 1e-11 s off the grid. A model that evaluates waves at that time then
+/// differs in the last bits, and a run with many end-stop hits carries that into visible
+/// differences (1e-3 of the wire tension in waves-3.5m, docs/interop.md). Both clocks are far closer
+/// than half a nanosecond to the same grid point, so rounding gives every master the same time, and
+/// the same answer. The price is a time resolution of 1 ns in the forcing, which a physical model
+/// stepped in milliseconds does not notice. Beyond 2^53 ns (104 days) `t` is passed unchanged.
+pub fn grid_time(t: f64) -> f64 {
+    const NS: f64 = 1e9;
+    let n = (t * NS).round();
+    if n.abs() < 9.0e15 { n / NS } else { t }
+}
+
 /// # Safety
 /// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: f64, h: f64, _no_set_prior: fmi2Boolean) -> fmi2Status {
@@ -276,7 +292,7 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: f64, h: f64, _no_set_prior:
                 return i.reject("fmi2DoStep", &format!("step to {} goes beyond stopTime {} given in fmi2SetupExperiment", t + h, stop));
             }
         }
-        match i.snap.model.do_step(t, h) {
+        match i.snap.model.do_step(grid_time(t), h) {
             Ok(()) => {
                 i.snap.time = t + h;
                 i.snap.steps += 1;
