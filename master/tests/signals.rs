@@ -209,16 +209,21 @@ fn full_disk_stops_the_recording_with_a_message() {
     let mut watch = Watch::new();
     let columns = vec![Column { header: "a.x".into(), slave: 0, vr: 0, ty: VarType::Real }];
     let mut rec = Recorder::create(Path::new("/dev/full"), columns, 1, false, 1_000_000, &mut watch).unwrap();
-    let mut refused = None;
-    for n in 0..200_000u64 {
-        if let Err(e) = rec.record(StepInfo { time: n as f64, step_index: n, iterations: 1 }, &observation_with_one_real()) {
-            refused = Some((n, e));
-            break;
+    let row = |rec: &mut Recorder, n: u64| rec.record(StepInfo { time: n as f64, step_index: n, iterations: 1 }, &observation_with_one_real());
+    // The writer thread finds the full disk on its first write; when that is depends on how the
+    // machine schedules it, so rows may be accepted until then (it used to be a count of rows,
+    // which failed on a loaded machine). Once the writer has been waited for (a flush, as at the
+    // end of a run), the error is reported and the next row refused.
+    for n in 0..2_000u64 {
+        if let Err(e) = row(&mut rec, n) {
+            assert!(e.contains("disk full"), "{e}");
+            return;
         }
     }
-    let (n, e) = refused.expect("the recorder never noticed the full disk");
+    let flushed = rec.flush();
+    assert!(flushed.is_err(), "a flush to /dev/full succeeded");
+    let e = row(&mut rec, 2_000).expect_err("a row was accepted after the failed flush");
     assert!(e.contains("disk full"), "{e}");
-    assert!(n < 100_000, "noticed only after {n} rows");
 }
 
 fn observation_with_one_real() -> cosim::algorithm::Observation {
