@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="dat_tensioner" guid="{d06ce94a-eb3c-2aee-11be-2a1633325ca5}" description="Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, docs/model.md section 2." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="dat_tensioner" guid="{e3eb85e8-b243-2567-0078-c791be3c206e}" description="Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, docs/model.md section 2." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="dat_tensioner" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -70,7 +70,7 @@
     <Category name="logStatusFatal"/>
     <Category name="logAll"/>
   </LogCategories>
-  <DefaultExperiment startTime="-8.0" stopTime="80.0" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="88.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="cylinder.A_ann" valueReference="0" description="Annulus (gland-side, oil) area; default sized so that cylinder.force_start is the 374 kN static tension" causality="parameter" variability="fixed">
       <Real unit="m2" start="0.1295916392035453"/>

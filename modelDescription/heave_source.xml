@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="heave_source" guid="{47b3dc17-3a87-3aab-ae09-51a3e2efbcda}" description="Regular heave motion with a smooth start (position, velocity, acceleration) and a force signal following it: a source to drive dat_tensioner alone. riser-cosim." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="heave_source" guid="{11739de0-1875-da71-89fe-8f00becde158}" description="Regular heave motion with a smooth start (position, velocity, acceleration) and a force signal following it: a source to drive dat_tensioner alone. riser-cosim." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="heave_source" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -39,7 +39,7 @@
     <Category name="logStatusFatal"/>
     <Category name="logAll"/>
   </LogCategories>
-  <DefaultExperiment startTime="-8.0" stopTime="80.0" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="88.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="heave.amplitude" valueReference="0" description="Amplitude A of the heave motion" causality="parameter" variability="fixed">
       <Real unit="m" start="1.0"/>
@@ -51,7 +51,7 @@
       <Real unit="rad" displayUnit="deg" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="ramp.start" valueReference="3" description="Start of the smooth ramp 0.5*(1 - cos(pi*s)) of the motion" causality="parameter" variability="fixed">
-      <Real unit="s" start="-8.0"/>
+      <Real unit="s" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="ramp.duration" valueReference="4" description="Duration of the ramp (0: no ramp)" causality="parameter" variability="fixed">
       <Real unit="s" start="8.0"/>

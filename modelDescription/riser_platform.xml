@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="riser_platform" guid="{27fbbc7a-6075-d90a-3784-455857519623}" description="Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, docs/model.md section 3." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="riser_platform" guid="{0ba33b43-8cf1-d372-4125-2104dd8c316f}" description="Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, docs/model.md section 3." author="riser-cosim developers" version="0.1.0" generationTool="riser-cosim fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="riser_platform" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -71,7 +71,7 @@
     <Category name="logStatusFatal"/>
     <Category name="logAll"/>
   </LogCategories>
-  <DefaultExperiment startTime="-8.0" stopTime="80.0" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="88.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="env.rho" valueReference="0" description="Sea water density" causality="parameter" variability="fixed">
       <Real unit="kg/m3" start="1025.0"/>
@@ -101,7 +101,7 @@
       <Real unit="1" start="3.3"/>
     </ScalarVariable>
     <ScalarVariable name="waves.ramp_start" valueReference="9" description="Start of the smooth ramp of waves and current" causality="parameter" variability="fixed">
-      <Real unit="s" start="-8.0"/>
+      <Real unit="s" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="waves.ramp_duration" valueReference="10" description="Duration of the ramp (0.5*(1 - cos(pi*s)))" causality="parameter" variability="fixed">
       <Real unit="s" start="8.0"/>
@@ -272,7 +272,7 @@
       <Real unit="N.s/m" start="30000.0"/>
     </ScalarVariable>
     <ScalarVariable name="disconnect.time" valueReference="66" description="Time of the LMRP disconnect (or the disconnect input, whichever first)" causality="parameter" variability="fixed">
-      <Real unit="s" start="20.0"/>
+      <Real unit="s" start="28.0"/>
     </ScalarVariable>
     <ScalarVariable name="solver.dt_internal" valueReference="67" description="Internal integration step; 0 = automatic from the stability bound" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0"/>

@@ -37,7 +37,7 @@ pub static TABLE: Table<Heave> = Table {
     model_identifier: "heave_source",
     description: "Regular heave motion with a smooth start (position, velocity, acceleration) and a force signal following it: a source to drive dat_tensioner alone. riser-cosim.",
     version: env!("CARGO_PKG_VERSION"),
-    default_experiment: DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) },
+    default_experiment: DefaultExperiment { start_time: Some(0.0), stop_time: Some(88.0), tolerance: None, step_size: Some(1e-3) },
     reals: REALS,
     integers: &[],
     booleans: &[],

@@ -27,10 +27,10 @@ pub struct Params {
 }
 
 impl Default for Params {
-    /// 1 m at 10 s from −8 s on, ramped in over 8 s (the scenarios' start); the force around the
+    /// 1 m at 10 s from 0 s on, ramped in over 8 s (the scenarios' start); the force around the
     /// tensioner's 374 kN static set point.
     fn default() -> Self {
-        Params { amplitude: 1.0, period: 10.0, phase: 0.0, ramp_start: -8.0, ramp_duration: 8.0, force_mean: 374e3, force_stiffness: 0.0 }
+        Params { amplitude: 1.0, period: 10.0, phase: 0.0, ramp_start: 0.0, ramp_duration: 8.0, force_mean: 374e3, force_stiffness: 0.0 }
     }
 }
 

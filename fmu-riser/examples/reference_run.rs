@@ -1,5 +1,5 @@
-//! The reference run: regular waves H = 2 m, T = 10 s, ramp [−8, 0] s, disconnect at 20 s,
-//! [−8, 80] s stepped as 88 000 calls of step(t, 0.001), the payout following a stand-in spring
+//! The reference run: regular waves H = 2 m, T = 10 s, ramp [0, 8] s, disconnect at 28 s,
+//! [0, 88] s stepped as 88 000 calls of step(t, 0.001), the payout following a stand-in spring
 //! tensioner. Prints the wall time and a few outputs.
 //!
 //! cargo run -p fmu-riser --release --example reference_run [calm|jonswap] [dt=<s>] [moor=<s>]
@@ -26,7 +26,7 @@ fn main() {
             p.dt_internal = v.parse().expect("dt=<seconds>");
         }
     }
-    let t0 = -8.0;
+    let t0 = 0.0;
     let h = 0.001;
     let mut m = RiserPlatform::new(p.clone(), t0).expect("parameters");
     println!(
@@ -58,7 +58,7 @@ fn main() {
         }
         let o = m.outputs();
         tens.step(o.winch_tension, h);
-        if t > 0.0 && t < 20.0 {
+        if t > 8.0 && t < 28.0 {
             max_heave = max_heave.max(o.platform_heave.abs());
         }
         if k % 4000 == 0 {

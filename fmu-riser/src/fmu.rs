@@ -162,7 +162,7 @@ pub static TABLE: Table<RiserPlatform> = Table {
     model_identifier: MODEL_IDENTIFIER,
     description: "Spar platform with catenary mooring, lumped-mass riser, LMRP disconnect, winch wire standing in for the tensioner cylinder and the end-stop arrangement: payout rate in, wire tension out (or the reverse). riser-cosim, docs/model.md section 3.",
     version: env!("CARGO_PKG_VERSION"),
-    default_experiment: DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) },
+    default_experiment: DefaultExperiment { start_time: Some(0.0), stop_time: Some(88.0), tolerance: None, step_size: Some(1e-3) },
     reals: REALS,
     integers: INTEGERS,
     booleans: BOOLEANS,

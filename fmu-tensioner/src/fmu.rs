@@ -115,7 +115,7 @@ pub static TABLE: Table<Tensioner> = Table {
     model_identifier: MODEL_IDENTIFIER,
     description: "Hydro-pneumatic Direct Acting Tensioner (DAT) with a mass element: force on the rod in, rod velocity out (or the reverse). riser-cosim, docs/model.md section 2.",
     version: env!("CARGO_PKG_VERSION"),
-    default_experiment: DefaultExperiment { start_time: Some(-8.0), stop_time: Some(80.0), tolerance: None, step_size: Some(1e-3) },
+    default_experiment: DefaultExperiment { start_time: Some(0.0), stop_time: Some(88.0), tolerance: None, step_size: Some(1e-3) },
     reals: REALS,
     integers: INTEGERS,
     booleans: BOOLEANS,

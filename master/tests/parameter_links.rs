@@ -75,7 +75,7 @@ fn the_link_follows_a_set_tensioner_parameter() {
     let dir = tempfile::tempdir().unwrap();
     let tension_at_start = |extra: &[&str]| -> f64 {
         let out = dir.path().join(format!("o{}", extra.len()));
-        let mut args = vec!["run", "examples/calm-disconnect.ssd", "--stop", "-7.99", "--vars", "riser.winch.tension", "--quiet", "--output", out.to_str().unwrap()];
+        let mut args = vec!["run", "examples/calm-disconnect.ssd", "--stop", "0.01", "--vars", "riser.winch.tension", "--quiet", "--output", out.to_str().unwrap()];
         args.extend_from_slice(extra);
         let r = Command::new(env!("CARGO_BIN_EXE_cosim")).current_dir(&root).args(&args).output().unwrap();
         let err = String::from_utf8_lossy(&r.stderr);
@@ -110,10 +110,10 @@ fn check_warns_of_a_stale_link_value() {
     assert!(stale.contains(r#"value="300000""#));
     let ssd = dir.path().join("stale.ssd");
     std::fs::write(&ssd, stale).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["check", ssd.to_str().unwrap(), "--stop", "-7"]).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim")).args(["check", ssd.to_str().unwrap(), "--stop", "1"]).output().unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(text.contains("warning: the parameter set gives riser.winch.tension_start = 300000, but the parameter link from tensioner.cylinder.force_start computes 373999.99999999994"), "{text}");
-    let fresh = Command::new(env!("CARGO_BIN_EXE_cosim")).current_dir(&root).args(["check", "examples/calm-disconnect.ssd", "--stop", "-7"]).output().unwrap();
+    let fresh = Command::new(env!("CARGO_BIN_EXE_cosim")).current_dir(&root).args(["check", "examples/calm-disconnect.ssd", "--stop", "1"]).output().unwrap();
     assert!(!String::from_utf8_lossy(&fresh.stdout).contains("warning"), "{}", String::from_utf8_lossy(&fresh.stdout));
 }

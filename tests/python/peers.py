@@ -391,10 +391,10 @@ def run_omsimulator(path, work):
 
 # (FMU, instance, start values, outputs compared, seconds): the README's recoil (the rod held at 288 kN,
 # the hung-off stack, below the 374 kN set point: the piston reaches its cap-end stop), and the riser
-# with the payout held at 0 in 2 m regular waves (full height from t = 0: the ramp ends at 0 s)
+# with the payout held at 0 in 2 m regular waves (full height from t = 0: the ramp is put at [-8, 0] s)
 ALONE = {
     "dat_tensioner": ("tensioner", {"rod.force": 288e3}, ["piston.stroke", "piston.velocity", "hpv.p"], 3.0),
-    "riser_platform": ("riser", {"waves.kind": 1}, ["winch.tension", "platform.heave", "riser.top_tension"], 3.0),
+    "riser_platform": ("riser", {"waves.kind": 1, "waves.ramp_start": -8.0}, ["winch.tension", "platform.heave", "riser.top_tension"], 3.0),
 }
 ALONE_TOL = 1e-9
 

@@ -61,7 +61,7 @@ class Slave:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def run(fmu_dir, riser_params=None, tensioner_params=None, start=-8.0, stop=80.0, step=1e-3, record=None):
+def run(fmu_dir, riser_params=None, tensioner_params=None, start=0.0, stop=88.0, step=1e-3, record=None):
     """Run the coupled system; returns (names, array with time first) of the recorded variables."""
     riser = Slave(os.path.join(fmu_dir, "riser_platform.fmu"), "riser")
     tens = Slave(os.path.join(fmu_dir, "dat_tensioner.fmu"), "tensioner")
@@ -112,8 +112,8 @@ def run(fmu_dir, riser_params=None, tensioner_params=None, start=-8.0, stop=80.0
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fmu-dir", default=os.environ.get("FMU_DIR", "target/fmu"))
-    ap.add_argument("--start", type=float, default=-8.0)
-    ap.add_argument("--stop", type=float, default=80.0)
+    ap.add_argument("--start", type=float, default=0.0)
+    ap.add_argument("--stop", type=float, default=88.0)
     ap.add_argument("--step", type=float, default=1e-3)
     ap.add_argument("--set", action="append", default=[], help="instance.variable=value")
     ap.add_argument("--csv", help="write the results here")

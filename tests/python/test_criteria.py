@@ -110,7 +110,8 @@ def test_waves_3_5m_fails_clearance_and_compression_calm_passes(run, tmp_path_fa
         assert v35[n]["pass"] is False, v35[n]
         assert vcalm[n]["pass"] is True, vcalm[n]
     # the LMRP comes back onto the BOP after the release, and the compression beats the Euler load
-    assert v35["LMRP–BOP no re-contact"]["first_violation_time"] > 20.0
-    assert v35["top compression while connected"]["time"] < 20.0
+    t_disconnect = 28.0  # examples/waves-3.5m.ssd, disconnect.time
+    assert v35["LMRP–BOP no re-contact"]["first_violation_time"] > t_disconnect
+    assert v35["top compression while connected"]["time"] < t_disconnect
     assert w35["status"] == "ok", "a failed criterion is not a numerical failure"
     assert w35["criteria_summary"].startswith("criteria: ")

@@ -34,9 +34,9 @@ def table(out):
 def release_time_sweep(tmp_path, n=6):
     """A quick sweep (calm water, n release times 0.2 s apart, stopped 4 s after the first): ~0.5 s a case."""
     p = tmp_path / "release-time.toml"
-    times = ", ".join(f"{20.0 + 0.2 * k:.1f}" for k in range(n))
+    times = ", ".join(f"{28.0 + 0.2 * k:.1f}" for k in range(n))
     p.write_text(f'system = "{ROOT / "examples" / "calm-disconnect.ssd"}"\n'
-                 "[fixed]\nstop = 24.0\n"
+                 "[fixed]\nstop = 32.0\n"
                  f'[factors]\n"riser.disconnect.time" = [{times}]\n')
     return p
 

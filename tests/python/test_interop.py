@@ -1,6 +1,6 @@
 """The shipped scenario archives in other co-simulation tools (issue 8, deliverables 5 and 7):
 libcosim (libcosimpy), ecos (ecospy), FMPy's SSP simulator and OMSimulator run
-target/ssp/calm-disconnect.ssp and waves-2m.ssp as shipped, and their results are compared with
+target/ssp/calm-disconnect.ssp, waves-2m.ssp and waves-3.5m.ssp as shipped, and their results are compared with
 `cosim run --scheme jacobi` at the same 1 ms step: tensioner.piston.stroke, tensioner.hpv.p and
 riser.winch.tension within 1e-6 of the largest magnitude cosim reaches over the span (a pointwise
 relative error is meaningless where the stroke crosses zero), and the same number of end-stop
@@ -28,7 +28,9 @@ from peers import STEP, compare, verdict  # noqa: E402
 
 COSIM = os.environ.get("COSIM_BIN", str(ROOT / "target" / "release" / "cosim"))
 SSP_DIR = ROOT / "target" / "ssp"
-SCENARIOS = ["calm-disconnect", "waves-2m"]
+# waves-3.5m: 56 end-stop hits, which carry any last-bit difference into the result; it differed
+# by 1e-3 in the tools that add their steps up until the FMUs took the communication point to 1 ns
+SCENARIOS = ["calm-disconnect", "waves-2m", "waves-3.5m"]
 
 
 def ssp(name):
@@ -90,27 +92,14 @@ def test_libcosim_runs_the_scenario_as_cosim_does(name, tmp_dir):
 
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_ecos_runs_the_scenario_from_its_start_time(name, tmp_dir):
+    """ecos from the file's start time (0 s: ecos refuses a negative one, which the scenarios had
+    until issue 8), with the one parameter-set name ecos applies, which the shipped files give both
+    components."""
     available(peers.ecos)
     start, stop = default_experiment(name)
     peer, error = peers.run_ecos(ssp(name), name, start, stop)
-    if peer is None:
-        assert start < 0, f"ecos refused a start at {start} s: {error}"
-        pytest.xfail(f"ecos {start:g} s start refused ('{error}'): ecos accepts no negative start time; "
-                     f"the scenario starts at {start:g} s (waves ramp over [-8, 0] s). Compared from t = 0 instead "
-                     f"(test_ecos_matches_cosim_from_t0)")
+    assert peer is not None, f"ecos refused to start at {start:g} s: {error}"
     diff, counts = compare(cosim_reference(name, start, tmp_dir), start, peer)
-    assert_matches(diff, counts)
-
-
-@pytest.mark.parametrize("name", SCENARIOS)
-def test_ecos_matches_cosim_from_t0(name, tmp_dir):
-    """The same file from t = 0 in both tools (cosim --start 0): with ecos's own parameter-set rule and
-    the parameter link's value in the riser's set, ecos gives cosim's answer."""
-    available(peers.ecos)
-    _, stop = default_experiment(name)
-    peer, error = peers.run_ecos(ssp(name), name, 0.0, stop)
-    assert peer is not None, f"ecos: {error}"
-    diff, counts = compare(cosim_reference(name, 0.0, tmp_dir), 0.0, peer)
     assert_matches(diff, counts)
 
 

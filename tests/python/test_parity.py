@@ -4,7 +4,7 @@ Both run riser_platform + dat_tensioner with the paper's Gauss-Seidel scheme (ri
 tensioner one exchange behind, zero-order hold), the same initialisation (parameter link
 tensioner.cylinder.force_start -> riser.winch.tension_start in initialisation mode, connections
 propagated before exitInitializationMode) and the parameters of examples/calm-disconnect.ssd,
-over [-8, 30] s at 1 ms: the LMRP is released at 20 s, so the comparison covers the recoil and
+over [0, 38] s at 1 ms: the LMRP is released at 28 s, so the comparison covers the recoil and
 the first end-stop hits.
 
 The two masters make the same FMI calls with the same values (including communicationStepSize = h
@@ -42,7 +42,7 @@ RECORD = [
     "tensioner.hpv.p",
     "tensioner.lpv.p",
 ]
-STOP = 30.0
+STOP = 38.0
 
 
 def ssd_parameters(path):
@@ -68,7 +68,7 @@ def cosim_bin():
 
 def test_cosim_matches_fmpy_master(tmp_path):
     params = ssd_parameters(SSD)
-    names, ref = pymaster.run(str(FMU_DIR), params["riser"], params["tensioner"], start=-8.0, stop=STOP, step=1e-3, record=RECORD)
+    names, ref = pymaster.run(str(FMU_DIR), params["riser"], params["tensioner"], start=0.0, stop=STOP, step=1e-3, record=RECORD)
     out = tmp_path / "cosim"
     subprocess.run(
         [cosim_bin(), "run", str(SSD), "--output", str(out), "--stop", str(STOP), "--quiet", "--vars", ",".join(RECORD)],

@@ -14,7 +14,7 @@ from conftest import fmu_path, example_bin
 
 COLS = ["winch.tension", "platform.heave", "platform.surge", "lmrp.z", "riser.top_tension"]
 H = 1e-3
-T0, T1 = -8.0, 12.0  # before the disconnect at 20 s: the riser stays latched
+T0, T1 = 0.0, 20.0  # before the disconnect at 28 s: the riser stays latched
 
 
 def fmpy_run(wave_height, stop=T1):
@@ -48,11 +48,11 @@ def test_calm_zero_payout_stays_static():
 def test_waves_zero_payout_tension_follows_heave():
     """2 m, 10 s waves, zero payout, riser latched: the wire is a fixed-length tether, so its tension
     oscillates at the wave period in phase with the platform heave (up when the platform rises).
-    Fourier components at the wave frequency over [2, 19] s: the tension's amplitude is more than 1 %
+    Fourier components at the wave frequency over [10, 27] s: the tension's amplitude is more than 1 %
     of its mean and its phase is within 60 degrees of the heave's (riser axial dynamics and pitch
     coupling shift it somewhat; opposite phase would mean a sign error)."""
-    r = fmpy_run(2.0, stop=19.0)
-    late = r["time"] > 2.0
+    r = fmpy_run(2.0, stop=27.0)
+    late = r["time"] > 10.0
     t, T, z = r["time"][late], r["winch.tension"][late], r["platform.heave"][late]
     e = np.exp(-2j * np.pi / 10.0 * t)
     cT, cz = 2 * np.mean((T - T.mean()) * e), 2 * np.mean((z - z.mean()) * e)

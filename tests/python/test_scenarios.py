@@ -1,7 +1,7 @@
 """The paper's scenarios (docs/model.md §5.1) run by `cosim` and the behaviours of docs/model.md §5.2 items 1-3
 asserted on the results (issue 4, item 7).
 
-Each scenario runs once per session over the full [-8, 80] s at the examples' default scheme and step.
+Each scenario runs once per session over the full [0, 88] s at the examples' default scheme and step.
 "Contacts": the cap-end limit is one physical stop seen from both sides. tensioner.endstop.contacts
 counts the piston's episodes at both of its stops (cap and gland end); riser.endstop.contacts counts the
 cap-end episodes as the riser sees them (the piston on its stop, or the ring on the closed cylinder
@@ -16,7 +16,7 @@ import pytest
 from conftest import ROOT, fmu_path
 
 COSIM = os.environ.get("COSIM_BIN", str(ROOT / "target" / "release" / "cosim"))
-T_DISCONNECT = 20.0
+T_DISCONNECT = 28.0
 T0_GAS = 293.15
 
 
@@ -36,7 +36,7 @@ def results(tmp_path_factory):
     return get
 
 
-def fmu_value(name, variable, start_time=-8.0):
+def fmu_value(name, variable, start_time=0.0):
     """A (calculated) parameter or start value of a built FMU, as FMPy reads it after initialization
     with its default parameters (the calm reference case)."""
     import shutil
@@ -88,7 +88,7 @@ def test_cap_end_limit_is_one_stop_in_the_hang_off(results):
       its own stroke, so one of them may count that rebound and the other not."""
     d = results("calm-disconnect")
     i = split(d)
-    late = d["time"] > 70.0
+    late = d["time"] > 78.0
     w_sub = fmu_value("riser_platform", "riser.stack_submerged_weight")
     friction = fmu_value("dat_tensioner", "friction.coulomb")
     piston_weight = fmu_value("dat_tensioner", "piston.mass") * fmu_value("dat_tensioner", "env.g")
@@ -201,7 +201,7 @@ def test_mud_column_drains_and_the_stack_gets_lighter(results):
     drained = a_i * ((level0 - z_lfj) - (d["riser.mud.level"][-1] - z_open))
     assert d["riser.mud.drained_volume"][-1] == pytest.approx(drained, rel=1e-9)
     assert d["riser.mud.flow_rate"][i:i + 5000].max() > 0, "flows out after the release"
-    late = d["time"] > 70.0
+    late = d["time"] > 78.0
     w_sea = fmu_value("riser_platform", "riser.stack_submerged_weight")
     friction = fmu_value("dat_tensioner", "friction.coulomb")
     assert abs(d["riser.winch.tension"][late].mean() - w_sea) < friction

@@ -36,8 +36,8 @@ def test_ssp_archive_is_read_by_fmpy(path):
 
 def test_cosim_runs_an_ssp_archive(tmp_path):
     ssp = ROOT / "target" / "ssp" / "calm-disconnect.ssp"
-    subprocess.run([COSIM, "run", str(ssp), "--stop", "-7", "--output", str(tmp_path), "--quiet"], check=True, cwd=tmp_path)
-    assert (tmp_path / "results.csv").read_text().count("\n") == 1 + 1001  # header + t = -8 ... -7 at 1 ms
+    subprocess.run([COSIM, "run", str(ssp), "--stop", "1", "--output", str(tmp_path), "--quiet"], check=True, cwd=tmp_path)
+    assert (tmp_path / "results.csv").read_text().count("\n") == 1 + 1001  # header + t = 0 ... 1 at 1 ms
 
 
 def _parameters(component):

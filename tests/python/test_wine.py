@@ -50,11 +50,11 @@ RUNS = {
     "dat_tensioner": dict(start=0.0, step=1e-3, steps=10_000, values={"rod.force": 288e3},
                           outputs=["piston.stroke", "piston.velocity", "hpv.p", "lpv.p", "hpv.T", "lpv.T",
                                    "cylinder.force", "endstop.force"]),
-    # 2 m, 10 s regular waves from -8 s with the winch at zero payout; the LMRP is released at 0 s
+    # 2 m, 10 s regular waves from 0 s with the winch at zero payout; the LMRP is released at 8 s
     # and the stack drops onto the fixed wire: waves (sin, cos, exp), mooring, the riser's lumped
     # masses and the disconnect all run.
-    "riser_platform": dict(start=-8.0, step=1e-3, steps=10_000,
-                           values={"waves.kind": 1, "waves.height": 2.0, "waves.period": 10.0, "disconnect.time": 0.0},
+    "riser_platform": dict(start=0.0, step=1e-3, steps=10_000,
+                           values={"waves.kind": 1, "waves.height": 2.0, "waves.period": 10.0, "disconnect.time": 8.0},
                            outputs=["winch.tension", "platform.heave", "platform.surge", "lmrp.z", "riser.top_tension"]),
 }
 NAN_INPUT = {"dat_tensioner": "rod.force", "riser_platform": "winch.payout_rate"}

@@ -3,8 +3,8 @@ that is installed, compared with `cosim run --scheme jacobi` (docs/interop.md gi
 the table). Uses the runners of tests/python/peers.py, which the pytests use too.
 
 For each peer found: each FMU alone against FMPy's simulate_fmu (the tensioner's recoil, the riser
-in waves), then every archive as shipped over its DefaultExperiment (ecos, which refuses the
--8 s start, also from t = 0 against `cosim run --start 0`; FMPy also with the initial exchange its
+in waves), then every archive as shipped over its DefaultExperiment (ecos, should it refuse the
+start time, also from t = 0 against `cosim run --start 0`; FMPy also with the initial exchange its
 loop leaves out). Prints one line per run as it goes, then the table, then which peers were skipped
 and why. Exit code 0 when every run that could be made ran (a difference above the goal is a result,
 not a failure: the table says it), 1 when a run failed with an error.

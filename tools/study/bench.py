@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ["calm-disconnect", "waves-2m", "waves-2m-current", "waves-3.5m", "calm-disconnect-arv"]
 # waves-2m for pymaster.py: the values examples/waves-2m.ssd sets (the rest are the FMUs' defaults)
 PY_WAVES_2M = ["riser.waves.kind=1", "riser.waves.height=2", "riser.waves.period=10", "riser.current.surface_speed=0",
-               "riser.disconnect.time=20", "tensioner.arv.enabled=0"]
+               "riser.disconnect.time=28", "riser.waves.phase=5.026548245743669", "tensioner.arv.enabled=0"]
 
 
 def timed_rusage(cmd, cwd):
@@ -392,7 +392,7 @@ def main():
     py = None
     if not a.no_python:
         cmd = [sys.executable, str(ROOT / "tests" / "python" / "pymaster.py"), "--bench", "--fmu-dir", str(ROOT / "target" / "fmu"),
-               "--step", "0.001", "--start", "-8", "--stop", "80"] + sum((["--set", s] for s in PY_WAVES_2M), [])
+               "--step", "0.001", "--start", "0", "--stop", "88"] + sum((["--set", s] for s in PY_WAVES_2M), [])
         rc, wall, rss, out, cpu = timed_rusage(cmd, ROOT)
         lines = [l for l in out.strip().splitlines() if l.startswith("{")]
         if rc == 0 and lines:

@@ -31,16 +31,16 @@ sys.path.insert(0, str(ROOT / "python"))
 
 
 def sweep_file(d, n):
-    """N cases of calm-disconnect from -8 to 24 s (32 s simulated), the release time varied."""
+    """N cases of calm-disconnect from 0 to 32 s, the release time varied."""
     p = Path(d) / "throughput.toml"
-    times = ", ".join(f"{20.0 + 0.05 * k:.2f}" for k in range(n))
-    p.write_text(f'system = "{ROOT / "examples" / "calm-disconnect.ssd"}"\n[fixed]\nstop = 24.0\n'
+    times = ", ".join(f"{28.0 + 0.05 * k:.2f}" for k in range(n))
+    p.write_text(f'system = "{ROOT / "examples" / "calm-disconnect.ssd"}"\n[fixed]\nstop = 32.0\n'
                  f'[factors]\n"riser.disconnect.time" = [{times}]\n')
     return p
 
 
 def big_file(d, n):
-    """N cases of waves-2m as shipped (-8 ... 80 s, regular waves): heights x periods x phases."""
+    """N cases of waves-2m as shipped (0 ... 88 s, regular waves): heights x periods x phases."""
     heights = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5]
     periods = [6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0]
     phases = [0, 1, 2, 3, 4]
@@ -145,7 +145,7 @@ def main(argv=None):
     lines = [
         "## Sweeps: throughput, parallel efficiency, per-case overhead",
         "",
-        f"`tools/study/bench_sweep.py`: one sweep of {n} cases (calm-disconnect from −8 to 24 s, the release time varied; "
+        f"`tools/study/bench_sweep.py`: one sweep of {n} cases (calm-disconnect from 0 to 32 s, the release time varied; "
         f"{mean_step:.2f} s of stepping a case), run with one and with two workers, locally (`cosim sweep --jobs`) and on a "
         "Dask LocalCluster of worker processes (`riser_cosim.sweep.run`, one task per case, shared file system), "
         f"{a.repeat} times in one run: each time the 1-worker and then the 2-worker run, back to back. The walls are the fastest of the repeats; "

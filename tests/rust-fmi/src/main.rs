@@ -90,7 +90,7 @@ const EXPERIMENTS: [Experiment; 2] = [
     },
     Experiment {
         fmu: "riser_platform",
-        start: &[("winch.payout_rate", Start::Real(0.0)), ("waves.kind", Start::Integer(1))],
+        start: &[("winch.payout_rate", Start::Real(0.0)), ("waves.kind", Start::Integer(1)), ("waves.ramp_start", Start::Real(-8.0))],
         outputs: &[
             "winch.tension",
             "platform.heave",
@@ -102,8 +102,8 @@ const EXPERIMENTS: [Experiment; 2] = [
             "endstop.contacts",
         ],
         save_after: 5000,
-        why: "the payout held at 0 in 2 m regular waves (waves.kind 1, full height from t = 0), the LMRP \
-              latched (disconnect.time 20 s); the state saved at 5 s is replayed through half a wave",
+        why: "the payout held at 0 in 2 m regular waves (waves.kind 1, full height from t = 0: waves.ramp_start \
+              -8 s), the LMRP latched (disconnect.time 28 s); the state saved at 5 s is replayed through half a wave",
     },
 ];
 
