@@ -105,7 +105,7 @@ FWD(int, fmi2SetRealInputDerivatives, (C c, const unsigned *vr, size_t n, const 
 FWD(int, fmi2GetRealOutputDerivatives, (C c, const unsigned *vr, size_t n, const int *o, double *v), (c, vr, n, o, v))
 FWD(int, fmi2CancelStep, (C c), (c))
 FWD(int, fmi2GetStatus, (C c, int k, int *v), (c, k, v))
-#if MODE == 7
+#if MODE == 7 || MODE == 9
 int fmi2GetRealStatus(C c, int k, double *v) {
     static int (*f)(C, int, double *);
     if (!f) f = (int (*)(C, int, double *)) sym("fmi2GetRealStatus");
@@ -116,9 +116,10 @@ int fmi2GetRealStatus(C c, int k, double *v) {
 FWD(int, fmi2GetRealStatus, (C c, int k, double *v), (c, k, v))
 #endif
 FWD(int, fmi2GetIntegerStatus, (C c, int k, int *v), (c, k, v))
-#if MODE == 7
+#if MODE == 7 || MODE == 9
 /* the instance osc2 ends the simulation at t = 0.5 s as the Reference FMU Stair does: fmi2DoStep
-   returns fmi2Discard, fmi2GetBooleanStatus(fmi2Terminated) says true */
+   returns fmi2Discard, fmi2GetBooleanStatus(fmi2Terminated) says true (MODE 9: any instance, and
+   it makes the step that ends at 0.5 s first, as Stair does) */
 static int ended;
 int fmi2GetBooleanStatus(C c, int k, int *v) {
     static int (*f)(C, int, int *);
@@ -134,7 +135,7 @@ FWD(int, fmi2GetStringStatus, (C c, int k, const char **v), (c, k, v))
 C fmi2Instantiate(const char *name, int type, const char *guid, const char *uri, const void *cb, int vis, int log) {
     static C (*f)(const char *, int, const char *, const char *, const void *, int, int);
     if (!f) f = (C (*)(const char *, int, const char *, const char *, const void *, int, int)) sym("fmi2Instantiate");
-    int target = name && strcmp(name, "osc2") == 0;
+    int target = name && (strcmp(name, "osc2") == 0 || MODE == 9);
 #if MODE == 5
     if (target) *nowhere = 1;         /* SIGSEGV while instantiating */
 #endif
@@ -154,6 +155,9 @@ int fmi2DoStep(C c, double t, double h, int no_rollback) {
 #if MODE == 7
     if (c == victim && t >= 0.5 - 1e-9) { ended = 1; return 2; /* fmi2Discard */ }
 #endif
+#if MODE == 9
+    if (c == victim && t + h >= 0.5 - 1e-9) { int r = f(c, t, h, no_rollback); if (r != 0) return r; ended = 1; return 2; }
+#endif
 #if MODE == 8
     /* from t = 0.5 s on, osc2 steps correctly but says fmi2Warning, without a log message */
     if (c == victim && t >= 0.5 - 1e-9) { int r = f(c, t, h, no_rollback); return r == 0 ? 1 : r; }
@@ -171,6 +175,7 @@ const SEGV_IN_INSTANTIATE: u32 = 5;
 const ESCAPE: u32 = 6;
 const TERMINATES: u32 = 7;
 const WARNS: u32 = 8;
+const ENDS_AFTER_ITS_STEP: u32 = 9;
 
 /// The oscillator FMU whose binary is the shim in `mode` (0: well-behaved forwarding). None
 /// when no C compiler is available.
@@ -514,6 +519,39 @@ fn fmu_that_terminates_ends_the_run_cleanly() {
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let last_t: f64 = csv.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
     assert!((last_t - 0.5).abs() < 1e-12, "last row at {last_t}");
+}
+
+/// Regression (issue 8, "Stair ends like it does in FMPy"): an FMU run alone that makes its last
+/// step and then ends the simulation (fmi2Discard, fmi2Terminated, last successful time = the end
+/// of that step), as the Reference FMU Stair does at 9 s, ended the run with its last row one step
+/// early (Stair: 8.8 s, counter 9, where FMPy records 9 s, counter 10). The row at the end of the
+/// step is now recorded, and it is the state a plain run has there.
+#[test]
+fn an_fmu_alone_that_ends_after_its_step_keeps_the_row_of_that_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(fmu) = shim_fmu(dir.path(), ENDS_AFTER_ITS_STEP) else {
+        eprintln!("no C compiler: skipped");
+        return;
+    };
+    let run = |fmu: &Path, out: &Path, stop: &str| {
+        let r = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .args(["run", fmu.to_str().unwrap(), "--set", "oscillator.x0=1", "--step", "0.01", "--stop", stop, "--quiet", "--output", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stderr));
+        let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+        csv.lines().last().unwrap().to_string()
+    };
+    let ended = run(&fmu, &dir.path().join("ended"), "1");
+    let plain = run(&oscillator_fmu(dir.path(), "oscillator.fmu", |s| s), &dir.path().join("plain"), "0.5");
+    let t: f64 = ended.split(',').next().unwrap().parse().unwrap();
+    assert!((t - 0.5).abs() < 1e-12, "last row at {t}: {ended}");
+    assert_eq!(ended, plain, "the last row is not the state at 0.5 s");
+    let x: f64 = ended.split(',').nth(3).unwrap().parse().unwrap();
+    assert!((x - 0.5f64.cos()).abs() < 1e-12, "x(0.5 s) = {x}, not cos(0.5): the oscillator did not make the step");
+    let rj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("ended").join("run.json")).unwrap()).unwrap();
+    assert!(rj["status"].as_str().unwrap().starts_with("terminated by FMU"), "{}", rj["status"]);
+    assert_eq!(rj["terminated"]["time"], 0.5);
 }
 
 /// fmi2Warning is passed on, not swallowed (issues "portable everywhere" and "the master as a

@@ -1091,7 +1091,23 @@ fn run_inner(
         } else {
             (t_next_regular, h)
         };
-        let outcome = algorithm.step(&mut cx, t_n, hn, t_next).map_err(|source| RunError::Slave { time: t_n, source })?;
+        let outcome = match algorithm.step(&mut cx, t_n, hn, t_next) {
+            Ok(o) => o,
+            Err(source) => {
+                // An FMU alone that ends the simulation at the end of this step (the Reference
+                // FMU Stair: fmi2Discard with fmi2Terminated, its last successful time t_next)
+                // made the step: its state there is observed, as FMPy records it. With several
+                // FMUs the others may not have made the step, so the last row stays at t_n.
+                if let Failure::Terminated { last_successful_time: Some(t_last) } = source.kind {
+                    if cx.n_slaves() == 1 && (t_last - t_next).abs() <= 1e-9 * hn {
+                        cx.read_outputs(None).map_err(|source| RunError::Slave { time: t_next, source })?;
+                        stats.steps = n + 1;
+                        call_observer(StepInfo { time: t_next, step_index: n + 1, iterations: 1 }, &mut cx, observer_time)?;
+                    }
+                }
+                return Err(RunError::Slave { time: t_n, source });
+            }
+        };
         if algorithm.iterates() {
             if !outcome.converged {
                 stats.steps_not_converged += 1;
