@@ -1707,20 +1707,22 @@ mod tests {
     }
 
     /// The release at a phase of the platform heave (issue 10, item 5): in 2 m, 10 s regular waves,
-    /// with the stand-in tensioner (so the platform heaves freely) and disconnect.time = 20 s, each phase releases within one wave period after 20 s, at an
+    /// with the stand-in tensioner (so the platform heaves freely), on the scenarios' axis (ramp [0, 8] s, the
+    /// wave phase of waves-2m, disconnect.time = 28 s), each phase releases within one wave period after 28 s, at an
     /// instant where the heave shows that phase: crest and trough at a heave velocity within
     /// 2 % of its amplitude of zero with the heave above / below its mean, mid-rise and mid-fall at
     /// a heave acceleration within 2 % of its amplitude of zero, rising / falling. The amplitudes
-    /// and the mean come from the latched run's last period before 20 s. At `AtTime` the release
-    /// is at 20 s exactly. Calm water refuses a phase.
+    /// and the mean come from the latched run's last period before 28 s. At `AtTime` the release
+    /// is at 28 s exactly. Calm water refuses a phase.
     #[test]
     fn release_at_a_phase_of_the_heave() {
         let mut base = Params::default();
         base.sea = SeaKind::Regular;
         base.wave_height = 2.0;
         base.wave_period = 10.0;
-        base.t_disconnect = 20.0;
-        let t0 = -8.0;
+        base.wave_phase = 8.0 * std::f64::consts::TAU / 10.0;
+        base.t_disconnect = 28.0;
+        let t0 = 0.0;
         let h = 1e-3;
         for phase in [ReleasePhase::AtTime, ReleasePhase::Crest, ReleasePhase::Trough, ReleasePhase::MidRise, ReleasePhase::MidFall] {
             let mut p = base.clone();
@@ -1730,11 +1732,11 @@ mod tests {
             let mut last_period: Vec<[f64; 3]> = Vec::new(); // heave, velocity, acceleration
             let mut released: Option<(f64, [f64; 3])> = None;
             let mut t = t0;
-            while t < 31.0 && released.is_none() {
+            while t < 39.0 && released.is_none() {
                 run(&mut m, t, h, 1, Some(&mut tens), |_, _| {});
                 t += h;
                 let hv = [m.s.q[1], m.s.qd[1], m.s.qdd[1]];
-                if t > 10.0 && t <= 20.0 {
+                if t > 18.0 && t <= 28.0 {
                     last_period.push(hv);
                 }
                 if m.outputs().disconnected {
@@ -1745,9 +1747,9 @@ mod tests {
             let amp = |i: usize| last_period.iter().map(|x| x[i].abs()).fold(0.0, f64::max);
             let mean = last_period.iter().map(|x| x[0]).sum::<f64>() / last_period.len() as f64;
             eprintln!("{phase:?}: released at {t_r:.3} s, heave {z:.3} m (mean {mean:.3}), v {v:.3} m/s, a {a:.3} m/s2");
-            assert!(t_r >= 20.0 && t_r < 30.0 + h, "{phase:?} at {t_r}");
+            assert!(t_r >= 28.0 && t_r < 38.0 + h, "{phase:?} at {t_r}");
             match phase {
-                ReleasePhase::AtTime => assert!((t_r - 20.0).abs() < 1.5 * h),
+                ReleasePhase::AtTime => assert!((t_r - 28.0).abs() < 1.5 * h),
                 ReleasePhase::Crest => assert!(v.abs() < 0.02 * amp(1) && z > mean),
                 ReleasePhase::Trough => assert!(v.abs() < 0.02 * amp(1) && z < mean),
                 ReleasePhase::MidRise => assert!(a.abs() < 0.02 * amp(2) && v > 0.0),

@@ -65,6 +65,9 @@ def snapshot(work):
             for f in ("riser_platform.fmu", "dat_tensioner.fmu"):
                 text = text.replace(f'source="../target/fmu/{f}"', f'source="{fmu_dir / f}"')
                 text = text.replace(f'source="../../target/fmu/{f}"', f'source="{fmu_dir / f}"')
+            # the plot description, relative to the system file, which now lives elsewhere
+            for rel in ("plots/", "../plots/"):
+                text = text.replace(f'<cosim:Plots source="{rel}', f'<cosim:Plots source="{ROOT / "examples" / "plots"}/')
             dst = fmu_dir / f"{sc}-{d}.ssd"
             dst.write_text(text)
             SNAPSHOT[(sc, d)] = dst

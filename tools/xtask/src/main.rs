@@ -78,7 +78,7 @@ fn documentation(md: &ModelDescription) -> String {
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n<h1>{name}</h1>\n<p>{desc}</p>\n\
 <p>FMI 2.0 Co-Simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>. Part of riser-cosim; \
 units are SI. Can get/set and serialize its state; variable communication step sizes are allowed.</p>\n\
-<h2>Use from FMPy</h2>\n<pre>from fmpy import simulate_fmu\nres = simulate_fmu('{id}.fmu', fmi_type='CoSimulation', start_time=-8, stop_time=10, output_interval=1e-3)\n</pre>\n\
+<h2>Use from FMPy</h2>\n<pre>from fmpy import simulate_fmu\nres = simulate_fmu('{id}.fmu', fmi_type='CoSimulation', start_time=0, stop_time=18, output_interval=1e-3)\n</pre>\n\
 <h2>Variables</h2>\n<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\">\n<tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
         name = esc(&md.model_name),
         desc = esc(md.description.as_deref().unwrap_or("")),
