@@ -322,7 +322,7 @@ def write_doc(a, res, refs, refconv, long, stack_mass, stop_calm, wall_all, R):
     y40, y80, T40, T80, dy = settle_check(long)
     w("## Set-up\n")
     w(f"- Scenarios: `calm-disconnect` on [{T_START:g}, {stop_calm:g}] s (end-stop hits after the disconnect at {T_DISCONNECT:g} s) and "
-      f"`waves-2m` on [{T_START:g}, {stop_waves:g}] s (tension fluctuation while compensating). Cutting calm-disconnect at {stop_calm:g} s is safe: "
+      f"`waves-2m` on [{T_START:g}, {T_STOP:g}] s (tension fluctuation while compensating). Cutting calm-disconnect at {stop_calm:g} s is safe: "
       f"with the paper's scheme at 1 ms the stroke is {y40:.4f} m at {stop_calm:g} s and {y80:.4f} m at {T_STOP:g} s (largest change "
       f"after {stop_calm:g} s {dy * 1e3:.2f} mm); top tension {T40 / 1e3:.1f} kN at {stop_calm:g} s and {T80 / 1e3:.1f} kN at {T_STOP:g} s (the slow "
       "gas-temperature recovery of the LPV/HPV continues; the hits and the recoil are over).")
@@ -412,14 +412,18 @@ def findings(res, refs, stack_mass):
     it = [x for x in kk_std if x[0] == "iterated"]
     n_it_ok = sum(1 for x in it if x[2]["stable"])
     it_iter = max((x[2].get("iter_mean", 0) for x in it), default=float("nan"))
+    ref_iter = refs[("calm-disconnect", REF_STEPS[0])]["r"]["meta"]["statistics"]["iterations_mean"]
     w("### Kinematic–kinetic is unstable — reproduced, but not only at the end-stop hits\n")
     w(f"With the physical piston mass (1.5 t), {n_exp_bad} of {len(explicit)} explicit kinematic–kinetic runs "
       f"(Jacobi, GS, GS with extrapolation, every step from 20 ms to 0.5 ms) fail or blow up; {early} of them "
       "already before the disconnect, most within the first second, and a smaller step does not help (it fails at "
-      f"0.5 ms as at 20 ms; a manual run at 0.1 ms fails too). The iterated scheme runs through at {n_it_ok} of "
-      f"{len(it)} steps, but only by brute force (up to {it_iter:.1f} iterations per step on average against "
-      "2.8 for the kinetic–kinematic reference, many steps at the limit of 20) and with large errors in the final "
-      f"stroke. With a 150 kg piston {n_mid_ok} of {len(mid)} explicit GS runs finish, with a 10 kg piston "
+      f"0.5 ms as at 20 ms; a manual run at 0.1 ms fails too). "
+      + (f"The iterated scheme runs through at {n_it_ok} of {len(it)} steps, but only by brute force"
+         if n_it_ok else f"The iterated scheme fails too, at all {len(it)} steps, after as many iterations as it may take")
+      + f" (up to {it_iter:.1f} iterations per step on average against "
+      f"{ref_iter:.2f} for the kinetic–kinematic reference, many steps at the limit of 20)"
+      + (" and with large errors in the final stroke" if n_it_ok else "") + ". "
+      f"With a 150 kg piston {n_mid_ok} of {len(mid)} explicit GS runs finish, with a 10 kg piston "
       f"{n_light_ok} of {len(light)} (a different system, so their errors against the 1.5 t reference only show "
       "that the run is bounded, not accuracy).\n")
     w("The reason is the *added-mass* instability of a velocity-driven constraint, which does not depend on ω·h. "
@@ -482,6 +486,11 @@ def findings(res, refs, stack_mass):
     w(f" The examples ship Gauss–Seidel, riser first, at 1 ms: e_max {pct(m1.get('e_max'))} %, fluctuation peak "
       f"{pct(m1.get('fluct_peak'), 3)} % (calm) and {pct(mw.get('fluct_peak'), 3)} % (waves-2m), "
       f"waves-2m wall time {g(mw.get('wall'), '{:.2f}')} s for 88 s.")
+    if best and (best[1], best[2]) != ("GS", 0.001):
+        mb = get(sc, d, best[1], best[2])
+        w(f" They keep it rather than {best[1]} at {best[2] * 1e3:g} ms: that uses {pct(mb.get('e_max'))} % of the 1 % error "
+          f"budget, GS at 1 ms {pct(m1.get('e_max'))} %, so it leaves room for a harder case than these two (a larger sea, "
+          "more end-stop hits) at the price of the wall time, which is small here.")
     return L
 
 
