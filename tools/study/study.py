@@ -520,7 +520,7 @@ def make_plots(res, refs, img):
     ax[0].set_ylabel("top tension [kN]")
     ax[1].set_ylabel("stroke [m]")
     ax[1].set_xlabel("time [s]")
-    ax[0].set_xlim(19, 30)
+    ax[0].set_xlim(T_DISCONNECT - 1, T_DISCONNECT + 10)
     ax[0].legend(fontsize=8)
     ax[0].set_title("calm-disconnect, kinetic–kinematic: recoil and end-stop hits")
     fig.tight_layout()
@@ -562,7 +562,7 @@ def make_plots(res, refs, img):
         if "time" in c and len(c["time"]):
             t, T = c["time"], c["riser.riser.top_tension"]
             ax.plot(t, (T - moving_average(t, T, SMOOTH)) / np.mean(T) * 100, lw=0.7, label=f"{lab} {h * 1e3:g} ms")
-    ax.set_xlim(5, 19)
+    ax.set_xlim(T_RAMP_END + 5, T_DISCONNECT - 1)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("top tension − moving average [% of mean]")
     ax.set_title("waves-2m, connected phase: exchange-induced tension fluctuation")
