@@ -394,6 +394,7 @@ fn a_master_that_adds_up_its_steps_gets_the_answer_of_one_that_counts_them() {
     let summed = Fmu::new();
     for f in [&counted, &summed] {
         assert_eq!(f.set("waves.height", 3.5), fmi2OK);
+        assert_eq!(f.set("waves.ramp_start", t0), fmi2OK); // the waves from the start (Fmu::new: −8 s)
         let r = TABLE.integer_vr("waves.kind").unwrap();
         // SAFETY: the FMU's own function, on a handle it made, with pointers to locals.
         assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &1) }, fmi2OK);
@@ -415,6 +416,45 @@ fn a_master_that_adds_up_its_steps_gets_the_answer_of_one_that_counts_them() {
         }
         t_sum += h;
     }
-    // the test means something only if the two clocks really parted
+    // the test means something only if the two clocks really parted, and the waves move the platform
     assert!(off_grid > n / 2, "the summed clock left the grid at only {off_grid} of {n} steps");
+    assert!(counted.get("platform.accel_z").abs() > 1e-3, "no waves: the comparison proves nothing");
+}
+
+/// Regression (issue 8): libcosim and OMSimulator pass a communication step that differs from
+/// 1 ms in its last bits (a difference of two times, or a conversion from integer nanoseconds),
+/// and the FMUs integrated over exactly that: libcosim's waves-3.5m differed from cosim's by
+/// 2.8e-7, its calm-disconnect by 5.7e-10. The FMU now takes a step within 1e-9 of a whole number
+/// of nanoseconds as that number: a master that passes `t_next - t` gets the outputs of one that
+/// passes h.
+#[test]
+fn a_master_that_passes_the_step_as_a_difference_of_times_gets_the_same_answer() {
+    let (t0, h, n) = (-8.0, 1e-3, 3000);
+    let exact = Fmu::new();
+    let differenced = Fmu::new();
+    for f in [&exact, &differenced] {
+        assert_eq!(f.set("waves.height", 3.5), fmi2OK);
+        assert_eq!(f.set("waves.ramp_start", t0), fmi2OK); // the waves from the start (Fmu::new: −8 s)
+        let r = TABLE.integer_vr("waves.kind").unwrap();
+        // SAFETY: the FMU's own function, on a handle it made, with pointers to locals.
+        assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &1) }, fmi2OK);
+        assert_eq!(f.init(), fmi2OK, "{}", f.msg());
+    }
+    let mut inexact = 0;
+    for k in 0..n {
+        let t = t0 + k as f64 * h;
+        let h_diff = (t0 + (k + 1) as f64 * h) - t;
+        inexact += usize::from(h_diff != h);
+        for (f, step) in [(&exact, h), (&differenced, h_diff)] {
+            // SAFETY: the FMU's own function, on a handle it made.
+            assert_eq!(unsafe { fmi2DoStep(f.0, t, step, 1) }, fmi2OK, "{}", f.msg());
+        }
+        for name in ["winch.tension", "winch.accel", "platform.accel_z", "riser.top_tension"] {
+            let (a, b) = (exact.get(name), differenced.get(name));
+            assert_eq!(a.to_bits(), b.to_bits(), "{name} at step {k}: h {a}, t_next - t {b}");
+        }
+    }
+    // the test means something only if the differences really are not 1 ms
+    assert!(inexact > n / 2, "t_next - t was inexact at only {inexact} of {n} steps");
+    assert!(exact.get("platform.accel_z").abs() > 1e-3, "no waves: the comparison proves nothing");
 }

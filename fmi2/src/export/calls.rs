@@ -272,6 +272,16 @@ pub fn grid_time(t: f64) -> f64 {
     if n.abs() < 9.0e15 { n / NS } else { t }
 }
 
+/// The communication step as the model sees it: `h` rounded to the nearest nanosecond when it is
+/// within 1e-9 of its size of that (the last bits that masters lose when they pass the step as a
+/// difference of two times, `t_next - t`, or convert it from integer nanoseconds, as libcosim and
+/// OMSimulator do); any other step is passed unchanged. With [`grid_time`] the model then
+/// integrates from the same time over the same step in every master.
+pub fn grid_step(h: f64) -> f64 {
+    let g = grid_time(h);
+    if g > 0.0 && (g - h).abs() <= 1e-9 * h { g } else { h }
+}
+
 /// # Safety
 /// `c` must be null or a live instance of this FMU; pointer arguments must be valid as FMI 2.0 requires.
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: f64, h: f64, _no_set_prior: fmi2Boolean) -> fmi2Status {
@@ -292,7 +302,7 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: f64, h: f64, _no_set_prior:
                 return i.reject("fmi2DoStep", &format!("step to {} goes beyond stopTime {} given in fmi2SetupExperiment", t + h, stop));
             }
         }
-        match i.snap.model.do_step(grid_time(t), h) {
+        match i.snap.model.do_step(grid_time(t), grid_step(h)) {
             Ok(()) => {
                 i.snap.time = t + h;
                 i.snap.steps += 1;
