@@ -71,6 +71,14 @@ def assert_matches(diff, counts):
     assert peers.matches(diff, counts), verdict(diff, counts)
 
 
+def assert_bit_identical(diff, counts):
+    """The FMUs evaluate the communication point and step on a 1 ns grid (fmi2::export::grid_time and
+    grid_step), so a tool that steps as cosim's Jacobi scheme does gives its numbers to the bit,
+    whatever its clock; this fails when that grid is lost."""
+    assert_matches(diff, counts)
+    assert all(r == 0 for r, _ in diff.values()), "not bit-identical: " + verdict(diff, counts)
+
+
 # --- libcosim (Open Simulation Platform) -------------------------------------------------------------------
 
 @pytest.mark.parametrize("name", SCENARIOS)
@@ -85,7 +93,7 @@ def test_libcosim_runs_the_scenario_as_cosim_does(name, tmp_dir):
     peer, t0 = peers.run_libcosim(path, stop)
     assert t0 == start, f"libcosim started at {t0} s, the file's DefaultExperiment says {start} s"
     diff, counts = compare(cosim_reference(name, start, tmp_dir), start, peer)
-    assert_matches(diff, counts)
+    assert_bit_identical(diff, counts)
 
 
 # --- ecos (ecospy) -----------------------------------------------------------------------------------------
@@ -100,7 +108,7 @@ def test_ecos_runs_the_scenario_from_its_start_time(name, tmp_dir):
     peer, error = peers.run_ecos(ssp(name), name, start, stop)
     assert peer is not None, f"ecos refused to start at {start:g} s: {error}"
     diff, counts = compare(cosim_reference(name, start, tmp_dir), start, peer)
-    assert_matches(diff, counts)
+    assert_bit_identical(diff, counts)
 
 
 # --- FMPy's SSP simulator ----------------------------------------------------------------------------------
@@ -119,7 +127,7 @@ def test_fmpy_ssp_runs_the_scenario(name, tmp_dir):
         # Shown, not assumed: its own loop with that exchange added gives cosim's answer.
         with peers.fmpy_with_initial_exchange():
             fixed, fixed_counts = compare(ref, start, peers.run_fmpy_ssp(path, start, stop))
-        assert_matches(fixed, fixed_counts)
+        assert_bit_identical(fixed, fixed_counts)
         pytest.xfail(f"FMPy {fmpy.__version__} simulate_ssp differs by {verdict(diff, counts)}: it starts every "
                      f"connector at 0.0 and does no initial exchange, so the first step sees rod.force = 0 "
                      f"(with the exchange added to its loop: {verdict(fixed, {})})")
