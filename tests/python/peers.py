@@ -20,7 +20,6 @@ import subprocess
 import sys
 import tempfile
 import zipfile
-from contextlib import contextmanager
 
 import numpy as np
 from lxml import etree
@@ -202,21 +201,11 @@ def fmpy():
     return f
 
 
+# The two FMPy workarounds live in the package users import (python/riser_cosim/fmpy_ssp.py):
+# the components' parameter sets as the one set FMPy applies, and the initial exchange.
 def component_parameter_set(path):
-    """The components' parameter sets of the file as the one system-level set FMPy's simulate_ssp
-    applies (it ignores the components' own): names prefixed with the component, Booleans as 0/1 (FMPy
-    0.3.32 sets a Boolean to `value != 0.0`, so the string 'false' would be set true)."""
-    from fmpy.ssp.ssd import read_ssd, ParameterSet, Parameter
-    ps = ParameterSet(name="components")
-    for comp in read_ssd(str(path), validate=True).system.elements:
-        for b in comp.parameterBindings:
-            for s in b.parameterValues:
-                for p in s.parameters:
-                    value = p.value
-                    if p.type == "Boolean":
-                        value = 1.0 if value in ("true", "1") else 0.0
-                    ps.parameters.append(Parameter(name=f"{comp.name}.{p.name}", type=p.type, value=value))
-    return ps
+    from riser_cosim.fmpy_ssp import component_parameter_set as cps
+    return cps(path)
 
 
 def run_fmpy_ssp(path, start, stop):
@@ -233,31 +222,10 @@ def run_fmpy_ssp(path, start, stop):
     return peer
 
 
-@contextmanager
 def fmpy_with_initial_exchange():
-    """FMPy's own loop with the one thing it leaves out: before the first step, every input connector
-    takes the initialized output it is connected to (FMPy starts them all at 0.0)."""
-    import fmpy.ssp.simulation as sim
-    do_step = sim.do_step
-    pending = [True]
-
-    def first_exchanged(component, time, step_size):
-        if pending[0]:
-            pending[0] = False
-            system = component.parent
-            comps = {c.name: c for c in system.elements}
-            for conn in system.connections:
-                value = sim.get_value(comps[conn.startElement], conn.startConnector)
-                for c in comps[conn.endElement].connectors:
-                    if c.name == conn.endConnector:
-                        c.value = value
-        return do_step(component, time, step_size)
-
-    sim.do_step = first_exchanged
-    try:
-        yield
-    finally:
-        sim.do_step = do_step
+    """FMPy's own loop with the initial exchange it leaves out (riser_cosim.fmpy_ssp.initial_exchange)."""
+    from riser_cosim.fmpy_ssp import initial_exchange
+    return initial_exchange()
 
 
 # --- OMSimulator --------------------------------------------------------------------------------------------

@@ -134,6 +134,20 @@ def test_fmpy_ssp_runs_the_scenario(name, tmp_dir):
     assert_matches(diff, counts)
 
 
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_fmpy_ssp_through_riser_cosim_gives_cosims_answer(name, tmp_dir):
+    """The user's way round FMPy's two faults (docs/interop.md): riser_cosim.fmpy_ssp.simulate_ssp with
+    the start, stop and step from the file gives cosim's numbers bit for bit, labelled as cosim's rows."""
+    available(peers.fmpy)
+    from riser_cosim.fmpy_ssp import simulate_ssp
+    start, stop = default_experiment(name)
+    r = simulate_ssp(ssp(name))
+    assert r["time"][0] == pytest.approx(start + STEP) and r["time"][-1] == pytest.approx(stop)
+    peer = {c: r[c].astype(float) for c in ["time"] + peers.REAL + peers.COUNTS}
+    diff, counts = compare(cosim_reference(name, start, tmp_dir), start, peer)
+    assert_bit_identical(diff, counts)
+
+
 # --- OMSimulator (built from source; not in CI) ------------------------------------------------------------
 
 @pytest.mark.parametrize("name", SCENARIOS)
