@@ -73,7 +73,7 @@ pub fn convert(text: &str, name: &str) -> Result<String> {
     let doc = root.to_document();
     let decl_end = doc.find("?>").map(|i| i + 2).unwrap_or(0);
     Ok(format!(
-        "{}\n<!-- Scenario '{name}' in the kinematic-kinetic exchange direction (coupling study, docs/coupling-study.md).\n     Generated from examples/{name}.ssd by `cargo xtask kk`; do not edit by hand. -->{}",
+        "{}\n<!-- Scenario '{name}' in the kinematic-kinetic exchange direction (coupling study, docs/coupling-study.md).\n     With the 1.5 t piston this direction is unstable at every step and scheme the study tries: `cosim run` of this\n     file is expected to fail within the first second (the tensioner refuses a non-physical state, exit 1; the study\n     gives the reason and the runs with a light piston, which finish).\n     Generated from examples/{name}.ssd by `cargo xtask kk`; do not edit by hand. -->{}",
         &doc[..decl_end],
         &doc[decl_end..]
     ))
