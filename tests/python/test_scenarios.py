@@ -244,3 +244,23 @@ def test_hung_off_stack_rings_at_its_first_axial_mode_with_the_specified_damping
     assert n >= 12
     assert period == pytest.approx(fmu_value("riser_platform", "riser.axial_period"), rel=0.01)
     assert (zeta - zeta0) == pytest.approx(specified, rel=0.15), (zeta, zeta0)
+
+
+@pytest.mark.parametrize("name,height", [("waves-2m", 2.0), ("waves-2m-current", 2.0), ("waves-3.5m", 3.5)])
+def test_a_wave_crest_passes_the_platform_at_the_disconnect_as_in_the_paper(results, name, height):
+    """Issue 8 moved the scenarios from the paper's axis [-8, 80] s to [0, 88] s and set waves.phase =
+    omega*8 s, so that the wave is the paper's shifted by 8 s: at the disconnect (28 s here, 20 s in the
+    paper) a crest passes x = 0. Closed form (Airy): eta(t) = H/2*cos(k*x - omega*t + phase), the ramp
+    complete; at t = 28 s, omega*28 - phase = 20*omega = 4*pi, so eta = H/2*cos(k*x) with x the platform
+    surge there and k from omega^2 = g*k*tanh(k*d). Tolerance 1e-4 of H/2: a phase error of 0.014 rad
+    (2 ms of the 10 s wave) would exceed it; the surge is sampled at the same instant."""
+    d = results(name)
+    g, depth = fmu_value("riser_platform", "env.g"), fmu_value("riser_platform", "env.depth")
+    omega = 2 * np.pi / 10.0
+    k = omega ** 2 / g
+    for _ in range(100):  # fixed point of the dispersion relation (converges: tanh(k*d) ~ 1 here)
+        k = omega ** 2 / (g * np.tanh(k * depth))
+    i = split(d)
+    assert d["time"][i] == pytest.approx(T_DISCONNECT, abs=1e-9)
+    eta, x = d["riser.wave.elevation"][i], d["riser.platform.surge"][i]
+    assert eta == pytest.approx(height / 2 * np.cos(k * x), abs=1e-4 * height / 2), (eta, x)
