@@ -201,31 +201,14 @@ def fmpy():
     return f
 
 
-# The two FMPy workarounds live in the package users import (python/riser_cosim/fmpy_ssp.py):
-# the components' parameter sets as the one set FMPy applies, and the initial exchange.
-def component_parameter_set(path):
-    from riser_cosim.fmpy_ssp import component_parameter_set as cps
-    return cps(path)
-
-
-def run_fmpy_ssp(path, start, stop):
+def run_fmpy_ssp(path, start, stop, exchange=False):
+    """FMPy's simulate_ssp through riser_cosim.fmpy_ssp (python/riser_cosim), which passes the
+    components' parameter sets (FMPy ignores them) and labels each row with the end of its step;
+    `exchange` adds the initial exchange FMPy's loop leaves out (False: FMPy's own start-up)."""
     fmpy()
-    from fmpy.ssp.simulation import simulate_ssp
-    r = simulate_ssp(str(path), start_time=start, stop_time=stop, step_size=STEP, parameter_set=component_parameter_set(path))
-    # a row holds the connectors after the step that began at r['time']; FMPy adds up the time in
-    # floating point, so it may do one step beyond the stop time: compare up to it
-    end = r["time"] + STEP
-    keep = end <= stop + 1e-9
-    peer = {"time": np.round((end[keep] - start) / STEP) * STEP + start}
-    for c in REAL + COUNTS:
-        peer[c] = np.asarray(r[c][keep], dtype=float)
-    return peer
-
-
-def fmpy_with_initial_exchange():
-    """FMPy's own loop with the initial exchange it leaves out (riser_cosim.fmpy_ssp.initial_exchange)."""
-    from riser_cosim.fmpy_ssp import initial_exchange
-    return initial_exchange()
+    from riser_cosim.fmpy_ssp import simulate_ssp
+    r = simulate_ssp(path, start_time=start, stop_time=stop, step_size=STEP, exchange=exchange)
+    return {c: np.asarray(r[c], dtype=float) for c in ["time"] + REAL + COUNTS}
 
 
 # --- OMSimulator --------------------------------------------------------------------------------------------

@@ -124,13 +124,11 @@ def test_fmpy_ssp_runs_the_scenario(name, tmp_dir):
     if any(r > peers.TOL for r, _ in diff.values()):
         # FMPy's fault: simulate_ssp sets every connector to 0.0 and steps without an initial exchange,
         # so the first step sees rod.force = 0 and winch.payout_rate = 0 instead of the static state.
-        # Shown, not assumed: its own loop with that exchange added gives cosim's answer.
-        with peers.fmpy_with_initial_exchange():
-            fixed, fixed_counts = compare(ref, start, peers.run_fmpy_ssp(path, start, stop))
-        assert_bit_identical(fixed, fixed_counts)
+        # Shown, not assumed: the next test adds that exchange alone and gets cosim's answer to the bit.
         pytest.xfail(f"FMPy {fmpy.__version__} simulate_ssp differs by {verdict(diff, counts)}: it starts every "
                      f"connector at 0.0 and does no initial exchange, so the first step sees rod.force = 0 "
-                     f"(with the exchange added to its loop: {verdict(fixed, {})})")
+                     f"(with the exchange added to its loop it gives cosim's answer bit for bit: "
+                     f"test_fmpy_ssp_through_riser_cosim_gives_cosims_answer)")
     assert_matches(diff, counts)
 
 

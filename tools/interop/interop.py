@@ -146,8 +146,8 @@ def main():
                         scenario_row(peer, name, start, r)
                 elif peer == "fmpy":
                     scenario_row(peer, name, start, peers.run_fmpy_ssp(path, start, stop))
-                    with peers.fmpy_with_initial_exchange():
-                        scenario_row(peer, name, start, peers.run_fmpy_ssp(path, start, stop), note="; with the initial exchange added to FMPy's loop")
+                    scenario_row(peer, name, start, peers.run_fmpy_ssp(path, start, stop, exchange=True),
+                                 note="; with the initial exchange added to FMPy's loop (riser_cosim.fmpy_ssp)")
                 else:
                     r, det = peers.run_omsimulator(path, work / "oms")
                     assert (det["start"], det["stop"], det["step"]) == (start, stop, peers.STEP), det
