@@ -389,36 +389,17 @@ fn flipped_bit_in_serialized_state_is_rejected_not_hang() {
 /// bit-identical outputs.
 #[test]
 fn a_master_that_adds_up_its_steps_gets_the_answer_of_one_that_counts_them() {
-    let (t0, h, n) = (-8.0, 1e-3, 4000);
-    let counted = Fmu::new();
-    let summed = Fmu::new();
-    for f in [&counted, &summed] {
-        assert_eq!(f.set("waves.height", 3.5), fmi2OK);
-        assert_eq!(f.set("waves.ramp_start", t0), fmi2OK); // the waves from the start (Fmu::new: −8 s)
-        let r = TABLE.integer_vr("waves.kind").unwrap();
-        // SAFETY: the FMU's own function, on a handle it made, with pointers to locals.
-        assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &1) }, fmi2OK);
-        assert_eq!(f.init(), fmi2OK, "{}", f.msg());
-    }
-    let outputs = ["winch.tension", "winch.accel", "platform.accel_z", "riser.top_tension"];
-    let mut t_sum = t0;
-    let mut off_grid = 0;
-    for k in 0..n {
-        let t_count = t0 + k as f64 * h;
-        off_grid += usize::from(t_sum != t_count);
-        for (f, t) in [(&counted, t_count), (&summed, t_sum)] {
-            // SAFETY: the FMU's own function, on a handle it made.
-            assert_eq!(unsafe { fmi2DoStep(f.0, t, h, 1) }, fmi2OK, "{}", f.msg());
-        }
-        for name in outputs {
-            let (a, b) = (counted.get(name), summed.get(name));
-            assert_eq!(a.to_bits(), b.to_bits(), "{name} at step {k}: counted clock {a}, summed clock {b}");
-        }
-        t_sum += h;
-    }
-    // the test means something only if the two clocks really parted, and the waves move the platform
-    assert!(off_grid > n / 2, "the summed clock left the grid at only {off_grid} of {n} steps");
-    assert!(counted.get("platform.accel_z").abs() > 1e-3, "no waves: the comparison proves nothing");
+    let mut t_sum = T0;
+    let summed: Vec<(f64, f64)> = (0..4000)
+        .map(|_| {
+            let t = t_sum;
+            t_sum += H;
+            (t, H)
+        })
+        .collect();
+    let off_grid = same_outputs_as_a_counting_master(&summed);
+    // the test means something only if the two clocks really parted
+    assert!(off_grid > summed.len() / 2, "the summed clock left the grid at only {off_grid} of {} steps", summed.len());
 }
 
 /// Regression (issue 8): libcosim and OMSimulator pass a communication step that differs from
@@ -429,32 +410,43 @@ fn a_master_that_adds_up_its_steps_gets_the_answer_of_one_that_counts_them() {
 /// passes h.
 #[test]
 fn a_master_that_passes_the_step_as_a_difference_of_times_gets_the_same_answer() {
-    let (t0, h, n) = (-8.0, 1e-3, 3000);
-    let exact = Fmu::new();
-    let differenced = Fmu::new();
-    for f in [&exact, &differenced] {
+    let differenced: Vec<(f64, f64)> = (0..3000).map(|k| (T0 + k as f64 * H, (T0 + (k + 1) as f64 * H) - (T0 + k as f64 * H))).collect();
+    let inexact = same_outputs_as_a_counting_master(&differenced);
+    // the test means something only if the differences really are not 1 ms
+    assert!(inexact > differenced.len() / 2, "t_next - t was inexact at only {inexact} of {} steps", differenced.len());
+}
+
+const T0: f64 = -8.0; // Fmu::new's start time
+const H: f64 = 1e-3;
+
+/// Two riser FMUs in 3.5 m regular waves from T0: one stepped as cosim does (t = T0 + k·H, step H),
+/// the other with the communication points and steps of `other`. Every output the tensioner sees
+/// must be bit-identical after each step. Returns at how many steps `other` differed from the
+/// counted (t, H), and checks that the waves move the platform (else the comparison proves nothing).
+fn same_outputs_as_a_counting_master(other: &[(f64, f64)]) -> usize {
+    let counted = Fmu::new();
+    let b = Fmu::new();
+    for f in [&counted, &b] {
         assert_eq!(f.set("waves.height", 3.5), fmi2OK);
-        assert_eq!(f.set("waves.ramp_start", t0), fmi2OK); // the waves from the start (Fmu::new: −8 s)
+        assert_eq!(f.set("waves.ramp_start", T0), fmi2OK); // the waves from the start
         let r = TABLE.integer_vr("waves.kind").unwrap();
         // SAFETY: the FMU's own function, on a handle it made, with pointers to locals.
         assert_eq!(unsafe { fmi2SetInteger(f.0, &r, 1, &1) }, fmi2OK);
         assert_eq!(f.init(), fmi2OK, "{}", f.msg());
     }
-    let mut inexact = 0;
-    for k in 0..n {
-        let t = t0 + k as f64 * h;
-        let h_diff = (t0 + (k + 1) as f64 * h) - t;
-        inexact += usize::from(h_diff != h);
-        for (f, step) in [(&exact, h), (&differenced, h_diff)] {
+    let mut differed = 0;
+    for (k, &(t, h)) in other.iter().enumerate() {
+        let t_count = T0 + k as f64 * H;
+        differed += usize::from(t != t_count || h != H);
+        for (f, t, h) in [(&counted, t_count, H), (&b, t, h)] {
             // SAFETY: the FMU's own function, on a handle it made.
-            assert_eq!(unsafe { fmi2DoStep(f.0, t, step, 1) }, fmi2OK, "{}", f.msg());
+            assert_eq!(unsafe { fmi2DoStep(f.0, t, h, 1) }, fmi2OK, "{}", f.msg());
         }
         for name in ["winch.tension", "winch.accel", "platform.accel_z", "riser.top_tension"] {
-            let (a, b) = (exact.get(name), differenced.get(name));
-            assert_eq!(a.to_bits(), b.to_bits(), "{name} at step {k}: h {a}, t_next - t {b}");
+            let (x, y) = (counted.get(name), b.get(name));
+            assert_eq!(x.to_bits(), y.to_bits(), "{name} at step {k} (t = {t}, h = {h}): counted {x}, other {y}");
         }
     }
-    // the test means something only if the differences really are not 1 ms
-    assert!(inexact > n / 2, "t_next - t was inexact at only {inexact} of {n} steps");
-    assert!(exact.get("platform.accel_z").abs() > 1e-3, "no waves: the comparison proves nothing");
+    assert!(counted.get("platform.accel_z").abs() > 1e-3, "no waves: the comparison proves nothing");
+    differed
 }
