@@ -46,8 +46,8 @@ def _ssd_root(path):
 
 def default_experiment(path):
     """(startTime, stopTime) of the archive's ssd:DefaultExperiment (FMPy's reader leaves it out)."""
-    ex = _ssd_root(path).find(f"{NS_SSD}DefaultExperiment")
-    return float(ex.get("startTime")), float(ex.get("stopTime"))
+    from riser_cosim.fmpy_ssp import experiment
+    return experiment(path)[:2]
 
 
 def model_name(path):

@@ -319,12 +319,12 @@ def write_doc(a, res, refs, refconv, long, stack_mass, stop_calm, wall_all, R):
       f"{R.n} of its {R.total} co-simulations in {R.seconds:.0f} s ({wall_all:.0f} s in total with the analysis; a "
       "full run without --reuse takes about 5 minutes) on the machine "
       "described in docs/benchmarks.md; raw results are kept in target/study/<run>/ (results.csv, run.json, cmd.txt).\n")
-    y40, y80, T40, T80, dy = settle_check(long)
+    y_cut, y_end, T_cut, T_end, dy = settle_check(long)
     w("## Set-up\n")
     w(f"- Scenarios: `calm-disconnect` on [{T_START:g}, {stop_calm:g}] s (end-stop hits after the disconnect at {T_DISCONNECT:g} s) and "
       f"`waves-2m` on [{T_START:g}, {T_STOP:g}] s (tension fluctuation while compensating). Cutting calm-disconnect at {stop_calm:g} s is safe: "
-      f"with the paper's scheme at 1 ms the stroke is {y40:.4f} m at {stop_calm:g} s and {y80:.4f} m at {T_STOP:g} s (largest change "
-      f"after {stop_calm:g} s {dy * 1e3:.2f} mm); top tension {T40 / 1e3:.1f} kN at {stop_calm:g} s and {T80 / 1e3:.1f} kN at {T_STOP:g} s (the slow "
+      f"with the paper's scheme at 1 ms the stroke is {y_cut:.4f} m at {stop_calm:g} s and {y_end:.4f} m at {T_STOP:g} s (largest change "
+      f"after {stop_calm:g} s {dy * 1e3:.2f} mm); top tension {T_cut / 1e3:.1f} kN at {stop_calm:g} s and {T_end / 1e3:.1f} kN at {T_STOP:g} s (the slow "
       "gas-temperature recovery of the LPV/HPV continues; the hits and the recoil are over).")
     w("- Schemes: Jacobi; Gauss–Seidel with the riser first (the paper's, `GS`); GS with input extrapolation of "
       "order 1 and 2; GS with the interface mass `tensioner.interface.mass` = `riser.riser.stack_mass` = "
